@@ -26,6 +26,10 @@ add_library(dcflow_core STATIC
   sph/kernel.cpp
   sph/neighbours.cpp
   sph/halo.cpp
+  sph/particles.cpp
+  sph/ppe.cpp
+  sph/gravity.cpp
+  sph/viscosity.cpp
 )
 target_include_directories(dcflow_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dcflow_core PUBLIC PkgConfig::PETSc PkgConfig::HDF5 MPI::MPI_CXX Eigen3::Eigen)

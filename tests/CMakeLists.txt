@@ -81,7 +81,6 @@ cli_error(unknown_solver 1 "option -ppe_ksp_type: unknown type 'foo'" ${LOCK} -p
 cli_error(unknown_pc 2 "option -ppe_pc_type: unknown type 'hyper'" ${LOCK} -ppe_pc_type hyper)
 cli_error(no_scene 1 "-domain_lx and -domain_ly are required" -les_nx 10)
 cli_error(denser_ambient 1 "must be denser than the ambient" ${LOCK} -ambient_rho 1100)
-cli_error(sph_not_yet 1 "ISPH method is not in this version yet" ${LOCK} -method sph)
 # Numerical failures: exit 2 with one line (what, step, time) and the last good state written.
 dcflow_test(cli_ppe_diverged "cli;stability" ${DCTEST} error --code 2 --match "pressure solve \\(ppe_\\) diverged"
             --out ${CMAKE_CURRENT_BINARY_DIR}/cli_ppe -- ${MPIRUN} -n 2 ${DCFLOW} ${LOCK} -ppe_ksp_max_it 1
@@ -125,6 +124,7 @@ dcflow_test(validation_lock_exchange_les "validation;mpi2" ${DCTEST} run --dcflo
 # --- verification (each file declares its own tests) -------------------------------------------------------------
 include(verification/vof.cmake)
 include(verification/flow.cmake)
+include(sph/sph.cmake)
 
 # --- validation: dam break against Martin & Moyce (1952), VOF-LES water/air (ratio 833) --------------------------
 # Mean relative error in Z over the tabulated T the tank allows <= 10 % (the issue's bar; OpenFOAM interFoam on

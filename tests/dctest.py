@@ -145,6 +145,32 @@ def cmd_run(a):
     ok(max(n, 1))
 
 
+def pairs(f, g):
+    """The datasets of two HDF5 files, side by side; a group holding particles ("id") is compared by id."""
+    import numpy as np
+    out = []
+    def walk(a, b, prefix):
+        keys = sorted(a.keys())
+        order = None
+        if "id" in keys:
+            ia, ib = np.asarray(a["id"]).ravel(), np.asarray(b["id"]).ravel()
+            if sorted(ia) != sorted(ib):
+                fail(f"{prefix}: the particle ids differ")
+            order = (np.argsort(ia), np.argsort(ib))
+        for k in keys:
+            if k not in b:
+                fail(f"{prefix}/{k} missing in the restarted checkpoint")
+            if hasattr(a[k], "keys"):
+                walk(a[k], b[k], prefix + "/" + k)
+                continue
+            x, y = np.asarray(a[k]).ravel(), np.asarray(b[k]).ravel()
+            if order is not None:
+                x, y = x[order[0]], y[order[1]]
+            out.append((prefix + "/" + k, x, y))
+    walk(f, g, "")
+    return out
+
+
 def cmd_restart(a):
     """Unbroken 2N steps against N steps + restart + N steps: identical checkpoints (same rank count)."""
     import h5py, numpy as np
@@ -165,10 +191,10 @@ def cmd_restart(a):
     with h5py.File(os.path.join(full, "checkpoint.h5"), "r") as f, h5py.File(ck, "r") as g:
         if int(f.attrs["step"]) != int(g.attrs["step"]):
             fail(f"steps differ: {f.attrs['step']} vs {g.attrs['step']}")
-        for k in f.keys():
-            d = float(np.max(np.abs(np.asarray(f[k]) - np.asarray(g[k]))))
-            scale = float(np.max(np.abs(np.asarray(f[k])))) or 1.0
-            print(f"{k}: max |difference| {d:.3e} (relative {d / scale:.3e})")
+        for name, x, y in pairs(f, g):
+            d = float(np.max(np.abs(x - y)))
+            scale = float(np.max(np.abs(x))) or 1.0
+            print(f"{name}: max |difference| {d:.3e} (relative {d / scale:.3e})")
             worst = max(worst, d / scale)
     if worst > a.rtol:
         fail(f"restarted state differs by {worst:.3e} > {a.rtol}")

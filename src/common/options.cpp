@@ -160,4 +160,21 @@ PetscErrorCode OptionsAll(std::vector<std::pair<std::string, std::string>> *pair
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+PetscErrorCode PpeKspCreate(MPI_Comm comm, KSP *ksp) {
+  PC pc;
+  PetscBool hypre;
+  PetscFunctionBeginUser;
+  PetscCall(KSPCreate(comm, ksp));
+  PetscCall(KSPSetOptionsPrefix(*ksp, "ppe_"));
+  PetscCall(KSPSetType(*ksp, KSPCG));
+  PetscCall(KSPGetPC(*ksp, &pc));
+  PetscCall(PetscHasExternalPackage("hypre", &hypre));
+  PetscCall(PCSetType(pc, hypre ? PCHYPRE : PCGAMG));
+  PetscCall(KSPSetNormType(*ksp, KSP_NORM_UNPRECONDITIONED)); // the true residual, not AMG's (notes)
+  PetscCall(KSPSetTolerances(*ksp, 1e-8, 1e-50, PETSC_DEFAULT, 500));
+  PetscCall(KSPSetInitialGuessNonzero(*ksp, PETSC_TRUE));
+  PetscCall(KSPSetFromOptions(*ksp));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 } // namespace dcflow

@@ -4,6 +4,7 @@
 // checked here as text; the messages always name the option and the value.
 #pragma once
 #include "common/compat.hpp"
+#include <petscksp.h>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,10 @@ PetscErrorCode OptionRequireNonNegative(const char *name, PetscReal v);
 // Checks -<prefix>ksp_type and -<prefix>pc_type against PETSc's registered types, naming the option.
 PetscErrorCode SolverCheckTypes(const char *prefix);
 
+// The pressure solver both methods share: a KSP with prefix ppe_ and the project's defaults (CG, hypre
+// BoomerAMG or GAMG without hypre, the true residual norm, rtol 1e-8, the last pressure as initial guess),
+// then the user's options.
+PetscErrorCode PpeKspCreate(MPI_Comm comm, KSP *ksp);
 // Splits "a,b,c" into its items (empty items dropped).
 std::vector<std::string> SplitList(const std::string &s);
 

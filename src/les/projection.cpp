@@ -6,8 +6,6 @@
 namespace dcflow {
 
 PetscErrorCode Projection::SetUp(const LesGrid &g, Vec RHOl) {
-  PC pc;
-  PetscBool hypre;
   PetscFunctionBeginUser;
   PetscCall(SolverCheckTypes("ppe_"));
   PetscCall(LogEvent("PPEAssemble", &ev_asm_));
@@ -15,16 +13,7 @@ PetscErrorCode Projection::SetUp(const LesGrid &g, Vec RHOl) {
   PetscCall(DMCreateMatrix(g.dap, &A_));
   PetscCall(DMCreateGlobalVector(g.dap, &b_));
   PetscCall(VecDuplicate(b_, &x_));
-  PetscCall(KSPCreate(PETSC_COMM_WORLD, &ksp_));
-  PetscCall(KSPSetOptionsPrefix(ksp_, "ppe_"));
-  PetscCall(KSPSetType(ksp_, KSPCG));
-  PetscCall(KSPGetPC(ksp_, &pc));
-  PetscCall(PetscHasExternalPackage("hypre", &hypre));
-  PetscCall(PCSetType(pc, hypre ? PCHYPRE : PCGAMG));
-  PetscCall(KSPSetNormType(ksp_, KSP_NORM_UNPRECONDITIONED)); // the true residual, not AMG's (notes)
-  PetscCall(KSPSetTolerances(ksp_, 1e-8, 1e-50, PETSC_DEFAULT, 500));
-  PetscCall(KSPSetInitialGuessNonzero(ksp_, PETSC_TRUE));
-  PetscCall(KSPSetFromOptions(ksp_));
+  PetscCall(PpeKspCreate(PETSC_COMM_WORLD, &ksp_));
   PetscCall(OptionCheckReal("-les_ppe_reuse_growth"));
   PetscOptionsBegin(PETSC_COMM_WORLD, NULL, "VOF-LES pressure solve", "LES");
   PetscCall(PetscOptionsBool("-les_ppe_reuse_pc",

@@ -1,31 +1,870 @@
-// ISPH (paper section 2-1) is registered so that its name, options and effect checks are part of the contract
-// from the start; its numerics land with issue 4. Until then -method sph stops with a clear message.
+// ISPH: the three-step projection of Ghasemi et al. (2010) section 2-1 (after Cummins & Rudman 1999 and Shao
+// & Lo 2003). One step, as the skeleton below reads:
+//   0. Neighbours   rebuilt every -sph_search_every steps (paper: 50), or sooner when a particle has moved
+//   half
+//                   the skin since the last build: migrate (DMSwarm), halo (PetscSF), cell lists
+//   1. Predict      u~ = u + g dt                                                   (eq. 1, effect gravity)
+//                   u~ += dt T_f                                              (eqs. 2-3, effect viscosity)
+//                   x~ = x + u~ dt                                                                  (eq. 4)
+//   2. Continuity   rho~_a = rho0_a (1 + dt sum_b V_b (u~_a - u~_b) . grad_a W_ab)         (eq. 5, at x~)
+//                   free surface: div r_a = -sum_b V_b x_ab . grad_a W_ab < -sph_free_surface  ->  p_a = 0
+//   3. Pressure     sum_b A_ab (p_a - p_b) = (rho0 - rho~_a) / (rho0 dt^2)          (eqs. 6-7, -sph_ppe)
+//   4. Correct      u_hat from the pressure gradient (eq. 8 Colagrossi, eq. 9 symmetric, or the consistent
+//                   difference form: -sph_pressure_gradient); walls only push (paper section 5-1)
+//                   u^{n+1} = u~ + u_hat (eq. 10),  x^{n+1} = x^n + dt (u^n + u^{n+1}) / 2    (eq. 11)
+//   5. Check        PPE convergence, NaN, CFL; commit only a good step (the driver relies on it).
+// The density of a particle is its phase's reference density at the start of every step (the particles are
+// incompressible; eq. 5 measures the compression the predicted velocity would cause, and the PPE removes it).
 #include "sph/sph_method.hpp"
+#include "common/log.hpp"
+#include "common/options.hpp"
+#include "sph/forces.hpp"
+#include "sph/ppe.hpp"
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <unordered_map>
 
 namespace dcflow {
 
 namespace {
 
+using namespace sph;
+
+const char *const kernel_names[] = {"cubic", "wendland"};
+const char *const grad_names[] = {"difference", "colagrossi", "symmetric"}; // -sph_pressure_gradient
+const char *const buoyancy_names[] = {"reduced", "full"};
+
 class SphMethod : public Method {
 public:
   const char *Name() const override { return "sph"; }
-  PetscErrorCode SetFromOptions() override { return PETSC_SUCCESS; }
-  PetscErrorCode SetUp(const Scene &) override {
-    PetscFunctionBeginUser;
-    DcCheckInput(false, "option -method sph: the ISPH method is not in this version yet; use -method les");
+  PetscErrorCode SetFromOptions() override;
+  PetscErrorCode SetUp(const Scene &scene) override;
+  PetscErrorCode StableDt(DtLimit *lim) override;
+  PetscErrorCode Step(PetscReal t, PetscReal dt, StepResult *res) override;
+  PetscErrorCode Diagnose(Diagnostics *d) override;
+  PetscErrorCode WriteSnapshot(PetscViewer h5, const std::string &name, std::string *xdmf) override;
+  PetscErrorCode Checkpoint(PetscViewer h5) override;
+  PetscErrorCode Restart(PetscViewer h5) override;
+  void Describe(Json *j) const override;
+  std::vector<std::string> ConstructedEffects() const override { return effects_; }
+
+private:
+  // Options.
+  PetscReal dx_ = 0.005, hfac_ = 1.3, cfl_ = 0.2, cfl_max_ = 1.0, growth_ = 1.2, skin_ = 1.0,
+            fs_thresh_ = 1.5;
+  PetscReal shift_ = 2.0;
+  PetscInt kernel_ = 0, grad_ = 1, buoyancy_ = 0, search_every_ = 20, layers_ = 3;
+  PetscBool check_nbrs_ = PETSC_FALSE, correct_ = PETSC_TRUE;
+  // Set-up.
+  const Scene *scene_ = nullptr;
+  std::vector<std::string> effects_;
+  bool viscosity_ = false, gravity_ = false, free_surface_ = false;
+  double ex_ = 0, ey_ = 0, h_ = 0;
+  PetscInt n_fluid_ = 0, n_wall_ = 0;
+  std::unique_ptr<Kernel> kernel_obj_;
+  Particles P_;
+  NeighbourList nl_;
+  Context ctx_;
+  Ppe ppe_;
+  // Rebuild bookkeeping.
+  PetscInt since_build_ = 0, rebuilds_ = 0;
+  bool rebuild_next_ = true;
+  std::vector<double> xb_, yb_;   // owned positions at the last build
+  std::vector<PetscInt> partner_; // outer wall layers: the local index of their first-layer partner, else -1
+  double dt_prev_ = 0;
+  // Work (owned, then ghosts).
+  std::vector<double> us_, vs_, xs_, ys_, rhot_, pn_, un_, vn_, xn_, yn_, pairF_, pairGx_, pairGy_;
+  PpeSystem sys_;
+  // Diagnostics of the last step.
+  PetscInt n_surface_ = 0, crossings_ = 0, missed_ = 0;
+  double rho_err_ = 0, ppe_res_ = 0, acc_max_ = 0;
+  PetscLogEvent ev_nbr_ = 0, ev_cont_ = 0, ev_grad_ = 0;
+
+  double Radius() const { return kernel_obj_->Support() + skin_ * ex_; }
+  PetscErrorCode Rebuild(bool *ok, std::string *what);
+  PetscErrorCode Constants();
+  PetscErrorCode MaxDisplacement(const std::vector<double> &x, const std::vector<double> &y, double *d);
+  PetscErrorCode CheckNeighbours();
+  double Hydrostatic(double x, double y) const;
+  PetscErrorCode WriteFields(PetscViewer h5, const char *group, bool checkpoint);
+};
+
+PetscErrorCode SphMethod::SetFromOptions() {
+  PetscFunctionBeginUser;
+  for (const char *o : {"-sph_dx", "-sph_h_factor", "-sph_shift", "-sph_cfl", "-sph_cfl_max",
+                        "-sph_dt_growth", "-sph_skin", "-sph_free_surface"})
+    PetscCall(OptionCheckReal(o));
+  for (const char *o : {"-sph_search_every", "-sph_wall_layers"}) PetscCall(OptionCheckInt(o));
+  PetscOptionsBegin(PETSC_COMM_WORLD, NULL, "ISPH method (-method sph; petsc_options/methods/sph*.opts)",
+                    "SPH");
+  PetscCall(PetscOptionsReal("-sph_dx", "Initial particle spacing [m]", "", dx_, &dx_, NULL));
+  PetscCall(PetscOptionsReal("-sph_h_factor", "Smoothing length h over the particle spacing (paper: 1.3)", "",
+                             hfac_, &hfac_, NULL));
+  PetscCall(PetscOptionsEList("-sph_kernel", "Kernel: cubic (spline, the paper's), wendland (C2)", "",
+                              kernel_names, 2, kernel_names[kernel_], &kernel_, NULL));
+  PetscCall(
+      PetscOptionsEList("-sph_pressure_gradient",
+                        "Pressure gradient: colagrossi (the paper's eq. 8; default), symmetric (eq. 9), "
+                        "difference (sum (p_b - p_a) grad W with the kernel gradient corrected: exact for a "
+                        "linear pressure; not yet stable through a dam break)",
+                        "", grad_names, 3, grad_names[grad_], &grad_, NULL));
+  PetscCall(PetscOptionsBool("-sph_gradient_correction",
+                             "Correct the kernel gradient of the difference form (Bonet & Lok 1999)", "",
+                             correct_, &correct_, NULL));
+  PetscCall(PetscOptionsEList("-sph_buoyancy",
+                              "Gravity: reduced (the ambient's hydrostatic pressure removed from the PPE; "
+                              "default), full (the paper's: g on every particle)",
+                              "", buoyancy_names, 2, buoyancy_names[buoyancy_], &buoyancy_, NULL));
+  PetscCall(PetscOptionsReal("-sph_cfl", "Courant number of the adaptive time step, |u|max dt / h", "", cfl_,
+                             &cfl_, NULL));
+  PetscCall(PetscOptionsReal("-sph_cfl_max", "Courant number above which a step is a CFL blow-up (fixed -dt)",
+                             "", cfl_max_, &cfl_max_, NULL));
+  PetscCall(PetscOptionsReal("-sph_dt_growth", "Largest ratio of one adaptive step to the previous", "",
+                             growth_, &growth_, NULL));
+  PetscCall(PetscOptionsInt("-sph_search_every",
+                            "Rebuild the neighbour lists at least every N steps (paper: 50); sooner when a "
+                            "particle moved half the skin",
+                            "", search_every_, &search_every_, NULL));
+  PetscCall(PetscOptionsReal("-sph_skin",
+                             "Neighbour-list skin beyond the kernel support, in particle spacings", "", skin_,
+                             &skin_, NULL));
+  PetscCall(
+      PetscOptionsBool("-sph_check_neighbours",
+                       "Check every step that the lists hold every pair inside the support (brute force)", "",
+                       check_nbrs_, &check_nbrs_, NULL));
+  PetscCall(PetscOptionsReal("-sph_free_surface",
+                             "Free-surface threshold on div r (2 inside the fluid in 2D); below it p = 0", "",
+                             fs_thresh_, &fs_thresh_, NULL));
+  PetscCall(
+      PetscOptionsReal("-sph_shift",
+                       "Particle shifting coefficient A of D = A h |u| dt (Lind et al. 2012: 2); 0 = off, "
+                       "the paper's",
+                       "", shift_, &shift_, NULL));
+  PetscCall(PetscOptionsInt("-sph_wall_layers", "Layers of wall particles (paper: 3)", "", layers_, &layers_,
+                            NULL));
+  PetscOptionsEnd();
+  PetscCall(OptionRequirePositive("-sph_dx", dx_));
+  DcCheckInput(hfac_ >= 1 && hfac_ <= 2, "option -sph_h_factor: %.6g must be in [1, 2]", (double)hfac_);
+  PetscCall(OptionRequirePositive("-sph_cfl", cfl_));
+  DcCheckInput(cfl_ <= 1, "option -sph_cfl: %.6g must be <= 1", (double)cfl_);
+  PetscCall(OptionRequirePositive("-sph_cfl_max", cfl_max_));
+  DcCheckInput(growth_ >= 1, "option -sph_dt_growth: %.6g must be >= 1", (double)growth_);
+  DcCheckInput(search_every_ >= 1, "option -sph_search_every: %d must be >= 1", (int)search_every_);
+  DcCheckInput(skin_ >= 0 && skin_ <= 4, "option -sph_skin: %.6g must be in [0, 4]", (double)skin_);
+  DcCheckInput(fs_thresh_ > 0 && fs_thresh_ < 2, "option -sph_free_surface: %.6g must be in (0, 2)",
+               (double)fs_thresh_);
+  PetscCall(OptionRequireNonNegative("-sph_shift", shift_));
+  DcCheckInput(layers_ >= 1 && layers_ <= 6, "option -sph_wall_layers: %d must be in [1, 6]", (int)layers_);
+  PetscCall(ppe_.SetFromOptions());
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+double SphMethod::Hydrostatic(double x, double y) const {
+  // p' = g int_y^top (rho(x, s) - rho_ref) ds along the vertical through the (clamped) point.
+  const Scene &s = *scene_;
+  if (!gravity_) return 0;
+  const double xc = std::clamp(x, 0.0, s.lx);
+  auto rho = [&](double yy) {
+    if (s.InDense(xc, yy)) return s.TwoPhase() || s.Void() ? s.dense.rho : s.ambient.rho;
+    return s.Void() ? 0.0 : s.ambient.rho;
+  };
+  const double y0 = std::clamp(y, 0.0, s.ly);
+  const int n = 400;
+  double sum = 0;
+  for (int k = 0; k < n; ++k) {
+    const double yy = y0 + (s.ly - y0) * (k + 0.5) / n, r = rho(yy);
+    if (r > 0) sum += (r - ctx_.rho_ref) * (s.ly - y0) / n;
+  }
+  // Below the floor / above the top: continue with the density at the boundary.
+  const double rb = rho(y0 == 0 ? 1e-12 : s.ly - 1e-12);
+  if (rb > 0) sum += (rb - ctx_.rho_ref) * (y0 - y);
+  return s.gravity * sum;
+}
+
+PetscErrorCode SphMethod::SetUp(const Scene &scene) {
+  PetscFunctionBeginUser;
+  scene_ = &scene;
+  for (int k = 0; k < 4; ++k)
+    DcCheckInput(scene.bc[k] != Bc::Outflow,
+                 "option -bc_%s outflow: method sph provides wall, slip and open (free surface) boundaries",
+                 SideName(k));
+  for (int k = 0; k < 3; ++k)
+    DcCheckInput(scene.bc[k] != Bc::Open, "option -bc_%s open: method sph has a free surface on the top only",
+                 SideName(k));
+  DcCheckInput(scene.initial_flow == Scene::InitialFlow::None || !scene.Void(),
+               "option -initial_flow: needs a fluid-filled box (-ambient_rho > 0)");
+  for (const char *e : {"gravity", "viscosity", "interface"})
+    if (scene.effects.Has(e)) effects_.push_back(e);
+  gravity_ = scene.effects.Has("gravity") && scene.gravity != 0;
+  viscosity_ = scene.effects.Has("viscosity");
+  free_surface_ = scene.Void() || scene.bc[Top] == Bc::Open;
+  // The lattice: as close to dx as divides the box.
+  const PetscInt nx = std::max<PetscInt>(1, (PetscInt)std::lround(scene.lx / dx_)),
+                 ny = std::max<PetscInt>(1, (PetscInt)std::lround(scene.ly / dx_));
+  DcCheckInput(nx * (double)ny <= 2e8, "option -sph_dx %.6g: more than 2e8 particles", (double)dx_);
+  ex_ = scene.lx / nx, ey_ = scene.ly / ny;
+  DcCheckInput(
+      std::fabs(ex_ / ey_ - 1) < 0.05,
+      "option -sph_dx %.6g: the box %.6g x %.6g m gives spacings %.4g and %.4g m, more than 5 %% apart; "
+      "pick a spacing that divides both sides",
+      (double)dx_, (double)scene.lx, (double)scene.ly, ex_, ey_);
+  h_ = hfac_ * std::sqrt(ex_ * ey_);
+  kernel_obj_ = std::make_unique<Kernel>((KernelType)kernel_, h_);
+  for (int k = 0; k < 4; ++k)
+    ctx_.wall[k] = scene.bc[k] == Bc::Wall || scene.bc[k] == Bc::Slip,
+    ctx_.noslip[k] = scene.bc[k] == Bc::Wall;
+  ctx_.scene = &scene, ctx_.P = &P_, ctx_.kernel = kernel_obj_.get(), ctx_.nl = &nl_;
+  ctx_.V = ex_ * ey_, ctx_.eta2 = 0.01 * h_ * h_, ctx_.dx = ex_;
+  ctx_.rho_ref = buoyancy_ == 0 && !scene.Void() ? scene.ambient.rho : 0.0;
+  PetscCall(LogEvent("NbrSearch", &ev_nbr_));
+  PetscCall(LogEvent("Continuity", &ev_cont_));
+  PetscCall(LogEvent("PressureGrad", &ev_grad_));
+
+  // Every rank lays out the same global list (ids in lattice order) and keeps what lies in its columns.
+  const PetscInt L = layers_;
+  const PetscInt ny_top = scene.bc[Top] == Bc::Open ? ny + ny / 2 : ny; // side walls rise above an open top
+  struct Seed {
+    double x, y;
+    PetscInt kind, phase;
+  };
+  std::vector<Seed> seeds;
+  const bool two = scene.TwoPhase() && !scene.Void();
+  for (PetscInt j = -L; j < ny_top + L; ++j)
+    for (PetscInt i = -L; i < nx + L; ++i) {
+      const double x = (i + 0.5) * ex_, y = (j + 0.5) * ey_;
+      const bool in = i >= 0 && i < nx && j >= 0 && j < ny;
+      if (in) {
+        const bool dense = scene.InDense(x, y);
+        if (scene.Void() && !dense) continue;
+        seeds.push_back({x, y, FluidParticle, (two || scene.Void()) ? (dense ? 0 : 1) : 1});
+        if (scene.Void()) seeds.back().phase = 0;
+        continue;
+      }
+      // Wall band: every side the point lies beyond must be a wall; the kind is the side it is farthest past.
+      const bool bl = i < 0, br = i >= nx, bb = j < 0, bt = j >= ny;
+      if ((bl && !ctx_.wall[Left]) || (br && !ctx_.wall[Right]) || (bb && !ctx_.wall[Bottom]) ||
+          (bt && !ctx_.wall[Top]))
+        continue;
+      if (bt && j >= ny + L) continue;
+      if ((bl || br) && j >= ny_top) continue;
+      const double pastx = bl ? -x : (br ? x - scene.lx : -1), pasty = bb ? -y : (bt ? y - scene.ly : -1);
+      const PetscInt kind = pasty >= pastx ? (bb ? WallBottom : WallTop) : (bl ? WallLeft : WallRight);
+      const double xc = std::clamp(x, 0.5 * ex_, scene.lx - 0.5 * ex_),
+                   yc = std::clamp(y, 0.5 * ey_, scene.ly - 0.5 * ey_);
+      seeds.push_back({x, y, kind, two ? (scene.InDense(xc, yc) ? 0 : 1) : (scene.Void() ? 0 : 1)});
+    }
+  const double top = scene.bc[Top] == Bc::Open ? 2 * scene.ly + (L + 1) * ey_ : scene.ly + (L + 1) * ey_;
+  P_.box = {-(L + 1) * ex_, -(L + 1) * ey_, scene.lx + (L + 1) * ex_, top};
+  std::vector<double> all_x(seeds.size());
+  for (size_t k = 0; k < seeds.size(); ++k) all_x[k] = seeds[k].x;
+  PetscCall(P_.Create(PETSC_COMM_WORLD, P_.box, Radius(), all_x));
+  PetscInt n = 0;
+  for (const auto &s : seeds)
+    if (P_.InMyColumns(s.x)) ++n;
+  P_.SetOwned(n);
+  n = 0;
+  for (size_t k = 0; k < seeds.size(); ++k) {
+    const auto &s = seeds[k];
+    if (!P_.InMyColumns(s.x)) continue;
+    P_.x[n] = s.x, P_.y[n] = s.y, P_.kind[n] = s.kind, P_.phase[n] = s.phase, P_.gid[n] = (PetscInt)k;
+    P_.u[n] = P_.v[n] = 0;
+    if (s.kind == FluidParticle && scene.initial_flow == Scene::InitialFlow::TaylorGreen) {
+      const double k0 = M_PI / scene.lx;
+      P_.u[n] = scene.initial_u0 * std::sin(k0 * s.x) * std::cos(k0 * s.y);
+      P_.v[n] = -scene.initial_u0 * std::cos(k0 * s.x) * std::sin(k0 * s.y);
+    }
+    ++n;
+  }
+  n_fluid_ = n_wall_ = 0;
+  for (const auto &s : seeds) ++(s.kind == FluidParticle ? n_fluid_ : n_wall_);
+  DcCheckInput(n_fluid_ > 0, "options -dense_region / -sph_dx %.6g: no fluid particle in the box",
+               (double)dx_);
+  // The hydrostatic pressure as the first guess of the pressure solve (the explicit iteration needs it).
+  for (PetscInt a = 0; a < P_.n_own; ++a) P_.p[a] = Hydrostatic(P_.x[a], P_.y[a]);
+  bool ok;
+  std::string what;
+  PetscCall(Rebuild(&ok, &what));
+  DcCheckInput(ok, "initial particles: %s", what.c_str());
+  // Set the PPE solver up on the initial configuration (reads every ppe_ option now).
+  sys_.offset.assign(P_.n_own + 1, 0);
+  sys_.diag.assign(P_.n_own, 1.0);
+  sys_.rhs.assign(P_.n_own, 0.0);
+  sys_.dirichlet.assign(P_.n_all, 0);
+  sys_.fixed.assign(P_.n_all, 0.0);
+  sys_.col.clear(), sys_.coef.clear();
+  PetscCall(ppe_.SetUp(P_, sys_));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode SphMethod::Constants() {
+  PetscFunctionBeginUser;
+  const Scene &s = *scene_;
+  const PetscInt n = P_.n_all;
+  ctx_.rho0.resize(n), ctx_.mass.resize(n), ctx_.mu.resize(n);
+  for (PetscInt a = 0; a < n; ++a) {
+    const Fluid &f = P_.phase[a] == 0 ? s.dense : s.ambient;
+    ctx_.rho0[a] = f.rho, ctx_.mass[a] = f.rho * ctx_.V, ctx_.mu[a] = viscosity_ ? f.Mu() : 0.0;
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode SphMethod::Rebuild(bool *ok, std::string *what) {
+  PetscFunctionBeginUser;
+  P_.n_all = P_.n_own; // drop the ghosts; the owned state is what migrates
+  for (auto *f : {&P_.x, &P_.y, &P_.u, &P_.v, &P_.p}) f->resize(P_.n_own);
+  for (auto *f : {&P_.phase, &P_.kind, &P_.gid, &P_.row}) f->resize(P_.n_own);
+  PetscCall(P_.Migrate(ok, what));
+  if (!*ok) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(P_.BuildHalo(Radius()));
+  PetscCall(Constants());
+  PetscCall(PetscLogEventBegin(ev_nbr_, 0, 0, 0, 0));
+  BuildNeighbours(P_.x, P_.y, (int)P_.n_own, Radius(), P_.box.x0, P_.box.y0, P_.box.x1, P_.box.y1, &nl_);
+  PetscCall(PetscLogEventEnd(ev_nbr_, 0, 0, 0, 0));
+  // Partners of the outer wall layers: the first-layer wall particle at the position clamped to the band next
+  // to the fluid box (owned or ghost: within two spacings, so inside the halo).
+  {
+    const Scene &s = *scene_;
+    const PetscInt nx = std::lround(s.lx / ex_), ny = std::lround(s.ly / ey_), W = nx + 2 * layers_ + 2;
+    auto key = [&](PetscInt i, PetscInt j) { return (j + layers_ + 1) * W + (i + layers_ + 1); };
+    std::unordered_map<PetscInt, PetscInt> at;
+    std::vector<std::pair<PetscInt, PetscInt>> ij(P_.n_all, {0, 0});
+    for (PetscInt a = 0; a < P_.n_all; ++a)
+      if (P_.kind[a] != FluidParticle) {
+        ij[a] = {(PetscInt)std::lround(P_.x[a] / ex_ - 0.5), (PetscInt)std::lround(P_.y[a] / ey_ - 0.5)};
+        at[key(ij[a].first, ij[a].second)] = a;
+      }
+    partner_.assign(P_.n_all, -1);
+    for (PetscInt a = 0; a < P_.n_own; ++a) {
+      if (P_.kind[a] == FluidParticle) continue;
+      const PetscInt i = ij[a].first, j = ij[a].second, ic = std::clamp<PetscInt>(i, -1, nx),
+                     jc = std::clamp<PetscInt>(j, -1, ny);
+      if (ic == i && jc == j) continue; // the first layer solves the PPE
+      auto it = at.find(key(ic, jc));
+      PetscCheck(it != at.end(), PETSC_COMM_SELF, PETSC_ERR_PLIB,
+                 "wall particle %lld: no first-layer partner", (long long)P_.gid[a]);
+      partner_[a] = it->second;
+    }
+  }
+  xb_.assign(P_.x.begin(), P_.x.begin() + P_.n_own);
+  yb_.assign(P_.y.begin(), P_.y.begin() + P_.n_own);
+  for (auto *f : {&us_, &vs_, &xs_, &ys_, &rhot_, &pn_, &un_, &vn_, &xn_, &yn_}) f->assign(P_.n_all, 0.0);
+  since_build_ = 0, rebuild_next_ = false, ++rebuilds_;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode SphMethod::MaxDisplacement(const std::vector<double> &x, const std::vector<double> &y,
+                                          double *d) {
+  PetscFunctionBeginUser;
+  double m = 0;
+  for (PetscInt a = 0; a < P_.n_own; ++a)
+    m = std::max(m, (x[a] - xb_[a]) * (x[a] - xb_[a]) + (y[a] - yb_[a]) * (y[a] - yb_[a]));
+  m = std::sqrt(m);
+  PetscCallMPI(MPI_Allreduce(&m, d, 1, MPI_DOUBLE, MPI_MAX, P_.comm));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode SphMethod::StableDt(DtLimit *lim) {
+  PetscFunctionBeginUser;
+  double loc[2] = {0, 0}, g[2];
+  for (PetscInt a = 0; a < P_.n_own; ++a)
+    if (P_.kind[a] == FluidParticle) {
+      loc[0] = std::max(loc[0], std::sqrt(P_.u[a] * P_.u[a] + P_.v[a] * P_.v[a]));
+      loc[1] = std::max(loc[1], std::fabs(gravity_ ? GravityAcceleration(ctx_, a) : 0.0));
+    }
+  PetscCallMPI(MPI_Allreduce(loc, g, 2, MPI_DOUBLE, MPI_MAX, P_.comm));
+  // The speed of a gravity wave sqrt(g' H) bounds what the flow reaches within a step from rest.
+  const double wave = gravity_ ? std::sqrt(std::fabs(scene_->gprime) * scene_->H) : 0.0;
+  if (std::max(g[0], wave) > 0) lim->Min(cfl_ * h_ / std::max(g[0], wave), g[0] >= wave ? "cfl" : "wave");
+  if (acc_max_ > 0) lim->Min(0.25 * std::sqrt(h_ / acc_max_), "force");
+  if (g[1] > 0) lim->Min(0.25 * std::sqrt(h_ / g[1]), "gravity");
+  if (viscosity_) {
+    const double nu = std::max(scene_->dense.nu, scene_->Void() ? 0.0 : scene_->ambient.nu);
+    if (nu > 0) lim->Min(0.125 * h_ * h_ / nu, "viscous");
+  }
+  if (dt_prev_ > 0) lim->Min(growth_ * dt_prev_, "growth");
+  if (!(lim->dt < PETSC_MAX_REAL)) lim->Min(0.1 * h_, "start"); // nothing moves and nothing acts
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode SphMethod::CheckNeighbours() {
+  PetscFunctionBeginUser;
+  // Brute-force pairs inside the support at x~ against the lists.
+  NeighbourList fresh;
+  BuildNeighbours(xs_, ys_, (int)P_.n_own, kernel_obj_->Support(), P_.box.x0 - 1, P_.box.y0 - 1,
+                  P_.box.x1 + 1, P_.box.y1 + 1, &fresh);
+  PetscInt miss = 0;
+  for (PetscInt a = 0; a < P_.n_own; ++a) {
+    std::set<int> have(nl_.index.begin() + nl_.offset[a], nl_.index.begin() + nl_.offset[a + 1]);
+    for (int k = fresh.offset[a]; k < fresh.offset[a + 1]; ++k) miss += have.count(fresh.index[k]) ? 0 : 1;
+  }
+  PetscInt gm;
+  PetscCallMPI(MPI_Allreduce(&miss, &gm, 1, MPIU_INT, MPI_SUM, P_.comm));
+  missed_ += gm;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
+  PetscFunctionBeginUser;
+  const double support = kernel_obj_->Support(), half_skin = 0.5 * skin_ * ex_;
+  const Kernel &K = *kernel_obj_;
+  const double V = ctx_.V;
+  bool ok = true;
+  std::string what;
+  // 0. Neighbours: rebuild when due, or when the step could carry a particle past half the skin.
+  {
+    double umax = 0, gumax, disp;
+    for (PetscInt a = 0; a < P_.n_own; ++a) umax = std::max(umax, std::hypot(P_.u[a], P_.v[a]));
+    PetscCallMPI(MPI_Allreduce(&umax, &gumax, 1, MPI_DOUBLE, MPI_MAX, P_.comm));
+    PetscCall(MaxDisplacement(P_.x, P_.y, &disp));
+    const double reach = disp + 1.25 * dt * (gumax + (scene_->gravity + acc_max_) * dt);
+    if (rebuild_next_ || since_build_ >= search_every_ || reach > half_skin) PetscCall(Rebuild(&ok, &what));
+    if (!ok) {
+      res->ok = false, res->what = what;
+      PetscFunctionReturn(PETSC_SUCCESS);
+    }
+  }
+  for (int attempt = 0;; ++attempt) {
+    const PetscInt N = P_.n_all, n = P_.n_own;
+    // 1. Predict (eqs. 1-4).
+    for (PetscInt a = 0; a < N; ++a) {
+      const bool fl = P_.kind[a] == FluidParticle;
+      us_[a] = fl ? P_.u[a] : 0.0, vs_[a] = fl ? P_.v[a] : 0.0;
+    }
+    if (gravity_) PetscCall(GravityPredict(ctx_, dt, us_, vs_));
+    if (viscosity_) {
+      PetscCall(P_.Refresh(us_, vs_));
+      PetscCall(ViscosityPredict(ctx_, dt, us_, vs_));
+    }
+    for (PetscInt a = 0; a < n; ++a) xs_[a] = P_.x[a] + dt * us_[a], ys_[a] = P_.y[a] + dt * vs_[a];
+    double disp;
+    PetscCall(MaxDisplacement(xs_, ys_, &disp));
+    if (disp <= half_skin || attempt > 0) break;
+    PetscCall(Rebuild(&ok, &what)); // should not happen (the estimate above is generous): rebuild and redo
+    if (!ok) {
+      res->ok = false, res->what = what;
+      PetscFunctionReturn(PETSC_SUCCESS);
+    }
+  }
+  const PetscInt N = P_.n_all, n = P_.n_own; // after any rebuild
+  PetscCall(P_.Refresh(us_, vs_));
+  PetscCall(P_.Refresh(xs_, ys_));
+  if (check_nbrs_) PetscCall(CheckNeighbours());
+
+  // 2. Continuity (eq. 5) and the free surface, at x~; the pair geometry is kept for steps 3 and 4.
+  PetscCall(PetscLogEventBegin(ev_cont_, 0, 0, 0, 0));
+  const size_t npairs = nl_.index.size();
+  pairF_.resize(npairs), pairGx_.resize(npairs), pairGy_.resize(npairs);
+  std::vector<double> src(n);
+  sys_.dirichlet.assign(N, 0);
+  double rho_err = 0;
+  PetscInt nsurf = 0;
+  const Scene &sc = *scene_;
+  for (PetscInt a = 0; a < n; ++a) {
+    double div = 0, divr = 0;
+    const bool fluid_a = P_.kind[a] == FluidParticle;
+    // The free surface is found from div r over the fluid and its mirror images in the walls next to it (not
+    // the wall particles themselves: a wall above the water line would hide the surface at the wall).
+    const double xa = xs_[a], ya = ys_[a];
+    const int mx = ctx_.wall[Left] && xa < support ? 1 : (ctx_.wall[Right] && sc.lx - xa < support ? 2 : 0);
+    const int my = ctx_.wall[Bottom] && ya < support ? 1 : (ctx_.wall[Top] && sc.ly - ya < support ? 2 : 0);
+    auto image = [&](double xb, double yb) {
+      const double xab = xa - xb, yab = ya - yb, r2 = xab * xab + yab * yab;
+      if (r2 >= support * support) return;
+      double gx, gy;
+      K.Grad(xab, yab, &gx, &gy);
+      divr -= V * (xab * gx + yab * gy);
+    };
+    if (free_surface_ && fluid_a) { // the particle's own images
+      const double xm = mx == 1 ? -xa : 2 * sc.lx - xa, ym = my == 1 ? -ya : 2 * sc.ly - ya;
+      if (mx) image(xm, ya);
+      if (my) image(xa, ym);
+      if (mx && my) image(xm, ym);
+    }
+    for (int k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k) {
+      const int b = nl_.index[k];
+      const double xab = xs_[a] - xs_[b], yab = ys_[a] - ys_[b], r2 = xab * xab + yab * yab;
+      double gx = 0, gy = 0;
+      if (r2 < support * support) K.Grad(xab, yab, &gx, &gy);
+      pairGx_[k] = gx, pairGy_[k] = gy, pairF_[k] = (xab * gx + yab * gy) / (r2 + ctx_.eta2);
+      div += V * ((us_[a] - us_[b]) * gx + (vs_[a] - vs_[b]) * gy);
+      if (!free_surface_ || !fluid_a || P_.kind[b] != FluidParticle) continue;
+      divr -= V * (xab * gx + yab * gy);
+      const double xm = mx == 1 ? -xs_[b] : 2 * sc.lx - xs_[b], ym = my == 1 ? -ys_[b] : 2 * sc.ly - ys_[b];
+      if (mx) image(xm, ys_[b]);
+      if (my) image(xs_[b], ym);
+      if (mx && my) image(xm, ym);
+    }
+    rhot_[a] = ctx_.rho0[a] * (1 + dt * div);
+    src[a] = -div / dt; // (rho0 - rho~) / (rho0 dt^2)
+    rho_err = std::max(rho_err, std::fabs(dt * div));
+    if (free_surface_ && fluid_a && divr < fs_thresh_) sys_.dirichlet[a] = 1, ++nsurf;
+  }
+  PetscCall(P_.RefreshInt(sys_.dirichlet));
+  // Walls: out of the fluid's reach, not in the system; next to free-surface fluid only (a wall above the
+  // water line), p = 0 like the surface; otherwise the first layer solves the PPE and the outer layers are
+  // given.
+  for (PetscInt a = 0; a < n; ++a) {
+    if (P_.kind[a] == FluidParticle) continue;
+    bool fluid = false, interior = false;
+    for (int k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k) {
+      const int b = nl_.index[k];
+      if (pairF_[k] == 0 || P_.kind[b] != FluidParticle) continue;
+      fluid = true, interior |= sys_.dirichlet[b] == 0;
+    }
+    sys_.dirichlet[a] = !fluid ? 2 : (!interior ? 1 : (partner_[a] >= 0 ? 3 : 0));
+  }
+  // Pressures of the Dirichlet particles: 0 on the free surface; on an outer wall layer the last step's
+  // pressure of its partner in the first layer plus the hydrostatic difference (the outer layers' own SPH
+  // Laplacian is cut by the end of the wall, so they do not solve the PPE: Shao & Lo 2003's dummy particles).
+  sys_.fixed.assign(N, 0.0);
+  for (PetscInt a = 0; a < n; ++a)
+    if (sys_.dirichlet[a] == 3) {
+      const PetscInt q = partner_[a];
+      sys_.fixed[a] =
+          P_.p[q] + (gravity_ ? scene_->gravity * (ctx_.rho0[a] - ctx_.rho_ref) * (P_.y[q] - P_.y[a]) : 0.0);
+    }
+  PetscCall(P_.Refresh(rhot_));
+  PetscCall(P_.Refresh(sys_.fixed));
+  PetscCall(P_.RefreshInt(sys_.dirichlet));
+  PetscCall(PetscLogEventEnd(ev_cont_, 0, 0, 0, 0));
+
+  // 3. Pressure (eqs. 6-7): rows scaled by -m_a, symmetric coefficients with the reference densities.
+  sys_.offset.assign(n + 1, 0);
+  sys_.col.clear(), sys_.coef.clear();
+  sys_.diag.assign(n, 0), sys_.rhs.assign(n, 0);
+  for (PetscInt a = 0; a < n; ++a) {
+    if (sys_.dirichlet[a]) {
+      sys_.offset[a + 1] = (PetscInt)sys_.col.size();
+      continue;
+    }
+    double D = 0, rhs = -ctx_.mass[a] * src[a];
+    for (int k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k) {
+      const int b = nl_.index[k];
+      if (pairF_[k] == 0 || sys_.dirichlet[b] == 2) continue;
+      const double rs = ctx_.rho0[a] + ctx_.rho0[b];
+      const double C = -8 * ctx_.mass[a] * ctx_.mass[b] / (rs * rs) * pairF_[k];
+      D += C;
+      if (!sys_.dirichlet[b])
+        sys_.col.push_back(b), sys_.coef.push_back(C);
+      else
+        rhs += C * sys_.fixed[b];
+    }
+    sys_.diag[a] = D;
+    sys_.rhs[a] = rhs;
+    sys_.offset[a + 1] = (PetscInt)sys_.col.size();
+  }
+  // Dirichlet rows (and any particle without neighbours): the identity, scaled like a typical row.
+  {
+    double dl = 0, dg;
+    for (PetscInt a = 0; a < n; ++a) dl = std::max(dl, sys_.diag[a]);
+    PetscCallMPI(MPI_Allreduce(&dl, &dg, 1, MPI_DOUBLE, MPI_MAX, P_.comm));
+    PetscInt nd = 0, gnd;
+    for (PetscInt a = 0; a < n; ++a)
+      if (!sys_.dirichlet[a] && sys_.diag[a] <= 0) sys_.dirichlet[a] = 1; // isolated: p = 0
+    PetscCall(P_.RefreshInt(sys_.dirichlet));
+    for (PetscInt a = 0; a < n; ++a)
+      if (sys_.dirichlet[a]) {
+        sys_.diag[a] = dg > 0 ? dg : 1.0, sys_.rhs[a] = sys_.diag[a] * sys_.fixed[a];
+        nd += sys_.dirichlet[a] != 2 ? 1 : 0;
+      }
+    PetscCallMPI(MPI_Allreduce(&nd, &gnd, 1, MPIU_INT, MPI_SUM, P_.comm));
+    sys_.singular = gnd == 0;
+  }
+  std::copy(P_.p.begin(), P_.p.end(), pn_.begin());
+  PetscInt its = 0;
+  double residual = 0;
+  PetscCall(ppe_.Solve(P_, sys_, pn_, &its, &residual, &ok, &what));
+  res->ppe_iterations = its;
+  if (!ok) {
+    res->ok = false, res->what = what;
     PetscFunctionReturn(PETSC_SUCCESS);
   }
-  PetscErrorCode StableDt(DtLimit *) override { return PETSC_SUCCESS; }
-  PetscErrorCode Step(PetscReal, PetscReal, StepResult *) override { return PETSC_SUCCESS; }
-  PetscErrorCode Diagnose(Diagnostics *) override { return PETSC_SUCCESS; }
-  PetscErrorCode WriteSnapshot(PetscViewer, const std::string &, std::string *) override {
-    return PETSC_SUCCESS;
+
+  // 4. Correct (eqs. 8-11).
+  PetscCall(PetscLogEventBegin(ev_grad_, 0, 0, 0, 0));
+  double umax = 0, amax = 0;
+  PetscInt cross = 0;
+  for (PetscInt a = 0; a < n; ++a) {
+    if (P_.kind[a] != FluidParticle) {
+      un_[a] = vn_[a] = 0, xn_[a] = P_.x[a], yn_[a] = P_.y[a];
+      continue;
+    }
+    // Kernel gradient correction (Bonet & Lok 1999) of the difference form: exact for a linear pressure, also
+    // where the support is cut by the free surface.
+    double L[4] = {1, 0, 0, 1};
+    if (grad_ == 0 && correct_) {
+      double m[4] = {0, 0, 0, 0};
+      for (int k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k) {
+        if (pairF_[k] == 0) continue;
+        const int b = nl_.index[k];
+        const double dxb = xs_[b] - xs_[a], dyb = ys_[b] - ys_[a];
+        m[0] += V * pairGx_[k] * dxb, m[1] += V * pairGx_[k] * dyb;
+        m[2] += V * pairGy_[k] * dxb, m[3] += V * pairGy_[k] * dyb;
+      }
+      const double det = m[0] * m[3] - m[1] * m[2];
+      if (det > 0.4) L[0] = m[3] / det, L[1] = -m[1] / det, L[2] = -m[2] / det, L[3] = m[0] / det;
+    }
+    double ax = 0, ay = 0;
+    for (int k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k) {
+      if (pairF_[k] == 0) continue;
+      const int b = nl_.index[k];
+      const double gxk = L[0] * pairGx_[k] + L[1] * pairGy_[k], gyk = L[2] * pairGx_[k] + L[3] * pairGy_[k];
+      double c;
+      if (grad_ == 0)
+        c = V / rhot_[a] * (pn_[b] - pn_[a]);
+      else if (grad_ == 1)
+        c = V / rhot_[a] * (pn_[a] + pn_[b]);
+      else
+        c = ctx_.mass[b] * (pn_[a] / (rhot_[a] * rhot_[a]) + pn_[b] / (rhot_[b] * rhot_[b]));
+      const double fx = -c * gxk, fy = -c * gyk;
+      // Walls push only (paper section 5-1): in the forms with p_a + p_b a pull is a negative pressure,
+      // dropped (the difference form has no such sign: it is the pressure gradient itself).
+      if (grad_ != 0 && P_.kind[b] != FluidParticle && fx * (xs_[a] - xs_[b]) + fy * (ys_[a] - ys_[b]) < 0)
+        continue;
+      ax += fx, ay += fy;
+    }
+    un_[a] = us_[a] + dt * ax, vn_[a] = vs_[a] + dt * ay;
+    xn_[a] = P_.x[a] + 0.5 * dt * (P_.u[a] + un_[a]);
+    yn_[a] = P_.y[a] + 0.5 * dt * (P_.v[a] + vn_[a]);
+    // A fluid particle must never cross a wall: reflect it back and stop its normal motion (counted).
+    const Scene &s = *scene_;
+    if (ctx_.wall[Left] && xn_[a] < 0) xn_[a] = -xn_[a], un_[a] = std::max(un_[a], 0.0), ++cross;
+    if (ctx_.wall[Right] && xn_[a] > s.lx)
+      xn_[a] = 2 * s.lx - xn_[a], un_[a] = std::min(un_[a], 0.0), ++cross;
+    if (ctx_.wall[Bottom] && yn_[a] < 0) yn_[a] = -yn_[a], vn_[a] = std::max(vn_[a], 0.0), ++cross;
+    if (ctx_.wall[Top] && yn_[a] > s.ly) yn_[a] = 2 * s.ly - yn_[a], vn_[a] = std::min(vn_[a], 0.0), ++cross;
+    umax = std::max(umax, std::hypot(un_[a], vn_[a]));
+    amax = std::max(amax, std::hypot(un_[a] - P_.u[a], vn_[a] - P_.v[a]) / dt);
   }
-  PetscErrorCode Checkpoint(PetscViewer) override { return PETSC_SUCCESS; }
-  PetscErrorCode Restart(PetscViewer) override { return PETSC_SUCCESS; }
-  void Describe(Json *) const override {}
-  std::vector<std::string> ConstructedEffects() const override { return {}; }
-};
+  // Particle shifting (Xu, Stansby & Laurence 2009; Lind et al. 2012, Fickian form): x += -D grad C with
+  // D = A h |u| dt and grad C_a = sum_b V_b (1 + 0.2 (W_ab / W(dx))^4) grad_a W_ab (at x~). It keeps the
+  // particles evenly spread, against the clumping and voids an ISPH projection builds up otherwise. Not at
+  // the free surface, nor next to it (that would push particles out of the fluid). -sph_shift 0 is the
+  // paper's.
+  if (shift_ > 0) {
+    const double w0 = K.W(ex_);
+    for (PetscInt a = 0; a < n; ++a) {
+      if (P_.kind[a] != FluidParticle || sys_.dirichlet[a]) continue;
+      double cx = 0, cy = 0;
+      bool near_surface = false;
+      for (int k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k) {
+        if (pairF_[k] == 0) continue;
+        const int b = nl_.index[k];
+        near_surface |= sys_.dirichlet[b] == 1 && P_.kind[b] == FluidParticle;
+        const double r = std::hypot(xs_[a] - xs_[b], ys_[a] - ys_[b]), q = K.W(r) / w0;
+        const double f = V * (1 + 0.2 * q * q * q * q);
+        cx += f * pairGx_[k], cy += f * pairGy_[k];
+      }
+      if (near_surface) continue;
+      const double D = shift_ * h_ * std::hypot(un_[a], vn_[a]) * dt;
+      double sx = -D * cx, sy = -D * cy;
+      const double len = std::hypot(sx, sy), cap = 0.1 * ex_;
+      if (len > cap) sx *= cap / len, sy *= cap / len;
+      xn_[a] += sx, yn_[a] += sy;
+    }
+  }
+  PetscCall(PetscLogEventEnd(ev_grad_, 0, 0, 0, 0));
+
+  // 5. Check, then commit.
+  double loc[4] = {umax, rho_err, 0, amax}, glob[4];
+  for (PetscInt a = 0; a < n; ++a)
+    if (!std::isfinite(un_[a] + vn_[a] + pn_[a])) loc[2] = 1;
+  PetscCallMPI(MPI_Allreduce(loc, glob, 4, MPI_DOUBLE, MPI_MAX, P_.comm));
+  res->cfl = glob[0] * dt / h_;
+  if (glob[2] > 0) {
+    res->ok = false, res->what = "NaN in the particle velocity or pressure; try a smaller -dt or -sph_cfl";
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  if (res->cfl > cfl_max_) {
+    char msg[256];
+    PetscCall(
+        PetscSNPrintf(msg, sizeof msg,
+                      "CFL blow-up: Courant number %.3g > -sph_cfl_max %.3g with dt = %.3e s; use a smaller "
+                      "-dt or drop -dt for the adaptive step",
+                      res->cfl, (double)cfl_max_, (double)dt));
+    res->ok = false, res->what = msg;
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  PetscInt gcross, gsurf;
+  PetscCallMPI(MPI_Allreduce(&cross, &gcross, 1, MPIU_INT, MPI_SUM, P_.comm));
+  PetscCallMPI(MPI_Allreduce(&nsurf, &gsurf, 1, MPIU_INT, MPI_SUM, P_.comm));
+  crossings_ += gcross, n_surface_ = gsurf, rho_err_ = glob[1], ppe_res_ = residual, acc_max_ = glob[3];
+  for (PetscInt a = 0; a < n; ++a)
+    P_.x[a] = xn_[a], P_.y[a] = yn_[a], P_.u[a] = un_[a], P_.v[a] = vn_[a], P_.p[a] = pn_[a];
+  PetscCall(P_.Refresh(P_.x, P_.y));
+  PetscCall(P_.Refresh(P_.u, P_.v));
+  PetscCall(P_.Refresh(P_.p));
+  ++since_build_, dt_prev_ = dt;
+  (void)t;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode SphMethod::Diagnose(Diagnostics *d) {
+  PetscFunctionBeginUser;
+  const Scene &s = *scene_;
+  // Front (DESIGN.md): bins of two spacings along the floor strip (y < one spacing); a bin counts when the
+  // dense particles fill more than half of its area, and the front is the edge (half a spacing ahead) of the
+  // foremost dense particle of such a bin: at t = 0 exactly the edge of the initial column or lock.
+  const double bw = 2 * ex_;
+  const PetscInt nb = std::max<PetscInt>(1, (PetscInt)std::ceil(s.lx / bw));
+  std::vector<double> cnt(2 * nb, 0), gcnt(2 * nb), bx(nb, -1e300), gbx(nb);
+  double loc[2] = {0, 0}, sum[2], mx[4] = {-1e300, 0, -1e300, -1e300}, gmx[4];
+  for (PetscInt a = 0; a < P_.n_own; ++a) {
+    if (P_.kind[a] != FluidParticle) continue;
+    const bool dense = P_.phase[a] == 0;
+    const double m = ctx_.mass[a];
+    if (dense) loc[0] += m, mx[0] = std::max(mx[0], P_.x[a]);
+    loc[1] += 0.5 * m * (P_.u[a] * P_.u[a] + P_.v[a] * P_.v[a]);
+    mx[1] = std::max(mx[1], std::hypot(P_.u[a], P_.v[a]));
+    mx[2] = std::max(mx[2], P_.p[a]);
+    mx[3] = std::max(mx[3], P_.y[a]);
+    if (P_.y[a] < ey_ && P_.x[a] >= 0 && P_.x[a] <= s.lx) {
+      const PetscInt k = std::min(nb - 1, (PetscInt)(P_.x[a] / bw));
+      cnt[2 * k] += 1, cnt[2 * k + 1] += dense ? 1 : 0;
+      if (dense) bx[k] = std::max(bx[k], P_.x[a]);
+    }
+  }
+  PetscCallMPI(MPI_Allreduce(loc, sum, 2, MPI_DOUBLE, MPI_SUM, P_.comm));
+  PetscCallMPI(MPI_Allreduce(mx, gmx, 4, MPI_DOUBLE, MPI_MAX, P_.comm));
+  PetscCallMPI(MPI_Allreduce(cnt.data(), gcnt.data(), 2 * (int)nb, MPI_DOUBLE, MPI_SUM, P_.comm));
+  PetscCallMPI(MPI_Allreduce(bx.data(), gbx.data(), (int)nb, MPI_DOUBLE, MPI_MAX, P_.comm));
+  double front = 0;
+  for (PetscInt k = 0; k < nb; ++k)
+    if (gcnt[2 * k + 1] * ctx_.V > 0.5 * bw * ey_)
+      front = std::max(front, std::min(s.lx, gbx[k] + 0.5 * ex_));
+  d->front_x = front;
+  d->nose_x = gmx[0] > -1e299 ? gmx[0] : 0.0;
+  d->mass_dense = sum[0];
+  d->kinetic_energy = sum[1];
+  d->extra = {{"u_max", gmx[1]},
+              {"p_max", gmx[2]},
+              {"y_max", gmx[3]},
+              {"rho_err_max", rho_err_},
+              {"free_surface", (PetscReal)n_surface_},
+              {"wall_crossings", (PetscReal)crossings_},
+              {"nbr_rebuilds", (PetscReal)rebuilds_},
+              {"ppe_residual", ppe_res_}};
+  if (check_nbrs_) d->extra.emplace_back("nbr_missed", (PetscReal)missed_);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// One Vec per field over the owned particles, in one HDF5 group (PETSC_3.18_NOTES.md: the swarm's own field
+// output assumes a fixed count and a timestep sequence).
+PetscErrorCode SphMethod::WriteFields(PetscViewer h5, const char *group, bool checkpoint) {
+  PetscFunctionBeginUser;
+  const PetscInt n = P_.n_own;
+  std::vector<double> rho(n), ph(n), kd(n), id(n);
+  for (PetscInt a = 0; a < n; ++a)
+    rho[a] = ctx_.rho0[a], ph[a] = (double)P_.phase[a], kd[a] = (double)P_.kind[a], id[a] = (double)P_.gid[a];
+  std::vector<std::pair<const char *, const double *>> f = {
+      {"x", P_.x.data()},  {"y", P_.y.data()},   {"u", P_.u.data()},  {"v", P_.v.data()}, {"p", P_.p.data()},
+      {"rho", rho.data()}, {"phase", ph.data()}, {"kind", kd.data()}, {"id", id.data()}};
+  if (checkpoint) f.erase(f.begin() + 5); // rho follows from the phase
+  PetscCall(PetscViewerHDF5PushGroup(h5, group));
+  for (auto &[name, data] : f) {
+    Vec w;
+    PetscCall(VecCreateMPIWithArray(P_.comm, 1, n, PETSC_DECIDE, data, &w));
+    PetscCall(PetscObjectSetName((PetscObject)w, name));
+    PetscCall(VecView(w, h5));
+    PetscCall(VecDestroy(&w));
+  }
+  PetscCall(PetscViewerHDF5PopGroup(h5));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode SphMethod::WriteSnapshot(PetscViewer h5, const std::string &name, std::string *xdmf) {
+  PetscFunctionBeginUser;
+  PetscCall(WriteFields(h5, "/particles", false));
+  *xdmf = XdmfParticles(name, P_.Global(), {"u", "v", "p", "rho", "phase", "kind", "id"});
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode SphMethod::Checkpoint(PetscViewer h5) {
+  PetscFunctionBeginUser;
+  const PetscInt ng = P_.Global();
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_dx", PETSC_REAL, &ex_));
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_particles", PETSC_INT, &ng));
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_dt_prev", PETSC_REAL, &dt_prev_));
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_acc_max", PETSC_REAL, &acc_max_));
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_rebuilds", PETSC_INT, &rebuilds_));
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_wall_crossings", PETSC_INT, &crossings_));
+  PetscCall(WriteFields(h5, "/sph", true));
+  // The next step re-partitions, as the restarted run's first step does: both then continue identically.
+  rebuild_next_ = true;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode SphMethod::Restart(PetscViewer h5) {
+  PetscFunctionBeginUser;
+  double dx;
+  PetscInt ng;
+  PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "sph_dx", PETSC_REAL, NULL, &dx));
+  PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "sph_particles", PETSC_INT, NULL, &ng));
+  DcCheckInput(
+      std::fabs(dx - ex_) <= 1e-12 * ex_ && ng == P_.Global(),
+      "option -restart: the checkpoint has %lld particles at spacing %.6g m, this run %lld at %.6g m "
+      "(-sph_dx)",
+      (long long)ng, dx, (long long)P_.Global(), ex_);
+  PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "sph_dt_prev", PETSC_REAL, NULL, &dt_prev_));
+  PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "sph_acc_max", PETSC_REAL, NULL, &acc_max_));
+  PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "sph_rebuilds", PETSC_INT, NULL, &rebuilds_));
+  PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "sph_wall_crossings", PETSC_INT, NULL, &crossings_));
+  // Every rank reads the whole set and keeps what lies in its columns of cells (the file's order is the
+  // writing run's; a migration alone reaches only neighbouring ranks).
+  PetscCall(PetscViewerHDF5PushGroup(h5, "/sph"));
+  std::vector<std::vector<double>> data;
+  for (const char *name : {"x", "y", "u", "v", "p", "phase", "kind", "id"}) {
+    Vec w, all;
+    VecScatter sc;
+    PetscCall(VecCreate(P_.comm, &w));
+    PetscCall(PetscObjectSetName((PetscObject)w, name));
+    PetscCall(VecLoad(w, h5));
+    PetscCall(VecScatterCreateToAll(w, &sc, &all));
+    PetscCall(VecScatterBegin(sc, w, all, INSERT_VALUES, SCATTER_FORWARD));
+    PetscCall(VecScatterEnd(sc, w, all, INSERT_VALUES, SCATTER_FORWARD));
+    PetscInt m;
+    PetscCall(VecGetLocalSize(all, &m));
+    const PetscScalar *a;
+    PetscCall(VecGetArrayRead(all, &a));
+    data.emplace_back(a, a + m);
+    PetscCall(VecRestoreArrayRead(all, &a));
+    PetscCall(VecScatterDestroy(&sc));
+    PetscCall(VecDestroy(&all));
+    PetscCall(VecDestroy(&w));
+  }
+  PetscCall(PetscViewerHDF5PopGroup(h5));
+  PetscInt n = 0;
+  for (double x : data[0]) n += P_.InMyColumns(x) ? 1 : 0;
+  P_.SetOwned(n);
+  n = 0;
+  for (size_t k = 0; k < data[0].size(); ++k) {
+    if (!P_.InMyColumns(data[0][k])) continue;
+    P_.x[n] = data[0][k], P_.y[n] = data[1][k], P_.u[n] = data[2][k], P_.v[n] = data[3][k];
+    P_.p[n] = data[4][k], P_.phase[n] = (PetscInt)data[5][k], P_.kind[n] = (PetscInt)data[6][k];
+    P_.gid[n] = (PetscInt)data[7][k];
+    ++n;
+  }
+  bool ok;
+  std::string what;
+  PetscCall(Rebuild(&ok, &what));
+  DcCheckInput(ok, "option -restart: %s", what.c_str());
+  rebuild_next_ = true;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+void SphMethod::Describe(Json *j) const {
+  j->Int("particles", (long long)n_fluid_).Int("wall_particles", (long long)n_wall_);
+  j->Num("sph_dx", ex_).Num("sph_h", h_).Str("sph_kernel", kernel_names[kernel_]);
+  j->Str("sph_ppe", ppe_.TypeName()).Str("sph_pressure_gradient", grad_names[grad_]);
+  j->Str("sph_buoyancy", buoyancy_names[buoyancy_]).Num("sph_cfl", cfl_);
+  j->Num("sph_shift", shift_)
+      .Int("sph_search_every", search_every_)
+      .Num("sph_skin", skin_)
+      .Int("sph_rebuilds", rebuilds_);
+  j->Int("sph_migrations", P_.migrations).Int("sph_wall_crossings", crossings_);
+  j->Str("ambient_model", scene_ && scene_->Void() ? "void" : "particles");
+}
 
 } // namespace
 

@@ -1,0 +1,32 @@
+// The SPH effects that act in the prediction steps of the projection (paper section 2-1), one file each:
+//   gravity.cpp    eq. 1  u~ = u + g dt (with the ambient's hydrostatic part removed: -sph_buoyancy)
+//   viscosity.cpp  eq. 2  the viscous term in the Cleary / Morris form, walls by Morris et al. (1997)
+// Both read the particle set through a Context and update the intermediate velocity of the owned fluid.
+#pragma once
+#include "common/scene.hpp"
+#include "sph/kernel.hpp"
+#include "sph/neighbours.hpp"
+#include "sph/particles.hpp"
+
+namespace dcflow::sph {
+
+struct Context {
+  const Scene *scene = nullptr;
+  Particles *P = nullptr;
+  const Kernel *kernel = nullptr;
+  const NeighbourList *nl = nullptr;
+  std::vector<double> rho0, mass, mu; // per particle (owned and ghosts), from phase and kind
+  double V = 0, eta2 = 0, dx = 0, rho_ref = 0;
+  bool wall[4] = {false, false, false, false}, noslip[4] = {false, false, false, false};
+};
+
+// eq. 1: the body force per unit mass on a fluid particle, -g (1 - rho_ref / rho0_a) in y.
+double GravityAcceleration(const Context &c, PetscInt a);
+PetscErrorCode GravityPredict(const Context &c, double dt, std::vector<double> &us, std::vector<double> &vs);
+
+// eq. 2-3: u~ += dt sum_b m_b (mu_a + mu_b) u~_ab / (rho_a rho_b (r^2 + eta^2)) x_ab . grad_a W_ab at the
+// positions x^n, with the velocities us, vs (owned and ghosts) as they come from eq. 1.
+PetscErrorCode ViscosityPredict(const Context &c, double dt, std::vector<double> &us,
+                                std::vector<double> &vs);
+
+} // namespace dcflow::sph

@@ -1,0 +1,30 @@
+// Effect gravity, ISPH (paper eq. 1): u~ = u + g dt on every fluid particle.
+//
+// With a light ambient fluid the pressure is split as p = p' + rho_ref g (y_top - y), rho_ref the ambient
+// density, and the PPE solves for p'. The body force on particle a is then -g (1 - rho_ref / rho0_a): the
+// buoyancy g (rho_a - rho_ref) / rho_a, which for the saltwater ratio 1012 / 998 is 1.4 % of g, instead of
+// the difference of two nearly equal terms (g and the gradient of the full hydrostatic pressure). This is
+// what lets dcflow run the real density ratio the paper had to enlarge (-sph_buoyancy full keeps the paper's
+// form).
+#include "common/log.hpp"
+#include "sph/forces.hpp"
+
+namespace dcflow::sph {
+
+double GravityAcceleration(const Context &c, PetscInt a) {
+  return -c.scene->gravity * (1.0 - c.rho_ref / c.rho0[a]);
+}
+
+PetscErrorCode GravityPredict(const Context &c, double dt, std::vector<double> &us, std::vector<double> &vs) {
+  PetscLogEvent ev;
+  PetscFunctionBeginUser;
+  PetscCall(LogEvent("Gravity", &ev));
+  PetscCall(PetscLogEventBegin(ev, 0, 0, 0, 0));
+  const Particles &P = *c.P;
+  for (PetscInt a = 0; a < P.n_own; ++a)
+    if (P.kind[a] == FluidParticle) vs[a] += dt * GravityAcceleration(c, a);
+  PetscCall(PetscLogEventEnd(ev, 0, 0, 0, 0));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+} // namespace dcflow::sph

@@ -1,0 +1,80 @@
+// The particles of the ISPH method: a DMSwarm (DMSWARM_PIC) over a DMDA cell DM that owns the parallel
+// decomposition, plus contiguous working arrays for the owned particles followed by their ghosts.
+//
+// The swarm is the store of record at every re-partition: the owned state is written into its fields,
+// DMSwarmMigrate sends each particle to the rank owning its cell, and the global count is checked
+// (PETSc 3.18's migration deletes what it cannot place, silently: PETSC_3.18_NOTES.md). The owned particles
+// are then sorted by (cell, global id), which makes the order, and so every sum, independent of the history:
+// a restarted run repeats an unbroken one bit for bit. Ghosts (owned particles of other ranks within the
+// search radius of this rank's particles) come from the PetscSF halo of halo.hpp.
+#pragma once
+#include "sph/halo.hpp"
+#include <petscdmda.h>
+#include <petscdmswarm.h>
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace dcflow::sph {
+
+// What a particle is: fluid, or a fixed wall particle behind one side of the box (Side + 1).
+enum Kind : PetscInt { FluidParticle = 0, WallLeft = 1, WallRight = 2, WallBottom = 3, WallTop = 4 };
+
+struct ParticleBox {
+  double x0, y0, x1, y1; // every particle must stay inside (the cell DM's extent)
+};
+
+class Particles {
+public:
+  ~Particles() { (void)Destroy(); }
+  PetscErrorCode Destroy();
+  // Creates the cell DM over box with cells at least radius wide, split in x between the ranks so that each
+  // gets about the same number of the given (global, identical on every rank) particle x positions, and the
+  // swarm; the particles themselves come with Set().
+  PetscErrorCode Create(MPI_Comm comm, const ParticleBox &box, double radius,
+                        const std::vector<double> &all_x);
+  // Replaces the owned particles (any rank may hold any; Migrate() places them).
+  void SetOwned(PetscInt n) {
+    n_own = n_all = n;
+    for (auto *f : Reals()) f->resize(n);
+    for (auto *f : Ints()) f->resize(n);
+  }
+  // Sends every owned particle to the rank of its cell; fails (ok = false) with a message when a particle is
+  // outside the box or the global count changed.
+  PetscErrorCode Migrate(bool *ok, std::string *what);
+  // Rebuilds the halo for the current owned positions and fills the ghosts of every state field.
+  PetscErrorCode BuildHalo(double radius);
+  // Owned values of f to the ghost slots (f has n_all entries).
+  PetscErrorCode Refresh(std::vector<double> &f) const;
+  PetscErrorCode Refresh(std::vector<double> &f, std::vector<double> &g) const; // two at once
+  PetscErrorCode RefreshInt(std::vector<PetscInt> &f) const;
+  // Whether x lies in this rank's columns of cells (to place the initial particles near their owner).
+  bool InMyColumns(double xp) const {
+    const PetscInt i = (PetscInt)std::floor((xp - box.x0) / wx_);
+    return (i >= c0_ || c0_ == 0) && (i < c1_ || last_);
+  }
+  PetscInt NumGhosts() const { return n_all - n_own; }
+  PetscInt Global() const { return n_global; }
+  PetscInt RowOffset() const { return row_offset; }
+
+  MPI_Comm comm = MPI_COMM_NULL;
+  PetscInt n_own = 0, n_all = 0, n_global = 0, row_offset = 0;
+  // State (owned, then ghosts).
+  std::vector<double> x, y, u, v, p;
+  std::vector<PetscInt> phase, kind, gid;
+  std::vector<PetscInt> row; // global row of the PPE matrix: row_offset + owned index, sent to ghosts
+  ParticleBox box{};
+  PetscInt migrations = 0;
+
+private:
+  DM cells_ = nullptr, swarm_ = nullptr;
+  Halo halo_;
+  double cell_ = 0, wx_ = 1;
+  PetscInt c0_ = 0, c1_ = 0;
+  bool last_ = true;
+  std::vector<std::vector<double> *> Reals() { return {&x, &y, &u, &v, &p}; }
+  std::vector<std::vector<PetscInt> *> Ints() { return {&phase, &kind, &gid, &row}; }
+  void SortOwned();
+};
+
+} // namespace dcflow::sph

@@ -1,0 +1,234 @@
+#include "sph/ppe.hpp"
+#include "common/log.hpp"
+#include "common/options.hpp"
+#include <cmath>
+
+namespace dcflow::sph {
+
+namespace {
+const char *const ppe_names[] = {"assembled", "explicit"};
+}
+
+const char *Ppe::TypeName() const {
+  return ppe_names[type];
+}
+
+PetscErrorCode Ppe::Destroy() {
+  PetscFunctionBeginUser;
+  PetscCall(KSPDestroy(&ksp_));
+  PetscCall(MatDestroy(&A_));
+  PetscCall(VecDestroy(&b_));
+  PetscCall(VecDestroy(&x_));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode Ppe::SetFromOptions() {
+  PetscInt t = type;
+  PetscFunctionBeginUser;
+  PetscCall(OptionCheckInt("-sph_explicit_max_it"));
+  PetscCall(OptionCheckReal("-sph_explicit_rtol"));
+  PetscCall(OptionCheckReal("-sph_explicit_omega"));
+  PetscOptionsBegin(PETSC_COMM_WORLD, NULL, "ISPH pressure Poisson equation", "SPH");
+  PetscCall(
+      PetscOptionsEList("-sph_ppe",
+                        "PPE: assembled (MATAIJ solved by the ppe_ KSP; default: a Krylov solver with AMG "
+                        "needs a few iterations where Jacobi needs hundreds), explicit (the paper's "
+                        "Farahani iteration, eq. 7)",
+                        "", ppe_names, 2, ppe_names[t], &t, NULL));
+  PetscCall(PetscOptionsInt("-sph_explicit_max_it", "Explicit PPE: most sweeps per step", "", max_it, &max_it,
+                            NULL));
+  PetscCall(PetscOptionsReal("-sph_explicit_rtol", "Explicit PPE: relative residual that ends the sweeps", "",
+                             rtol, &rtol, NULL));
+  PetscCall(PetscOptionsReal("-sph_explicit_omega",
+                             "Explicit PPE: relaxation of each sweep (1 = eq. 7 as given)", "", omega, &omega,
+                             NULL));
+  PetscCall(PetscOptionsBool("-sph_explicit_monitor", "Explicit PPE: print the residual of every sweep", "",
+                             monitor, &monitor, NULL));
+  PetscOptionsEnd();
+  type = (Type)t;
+  DcCheckInput(max_it >= 1, "option -sph_explicit_max_it: %d must be >= 1", (int)max_it);
+  PetscCall(OptionRequirePositive("-sph_explicit_rtol", rtol));
+  DcCheckInput(omega > 0 && omega < 2, "option -sph_explicit_omega: %.6g must be in (0, 2)", omega);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode Ppe::SetUp(const Particles &P, const PpeSystem &s) {
+  PC pc;
+  PetscBool hypre;
+  PetscFunctionBeginUser;
+  PetscCall(LogEvent("PPESolve", &ev_solve_));
+  if (type == Explicit) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(LogEvent("PPEAssemble", &ev_asm_));
+  PetscCall(SolverCheckTypes("ppe_"));
+  PetscCall(KSPCreate(P.comm, &ksp_));
+  PetscCall(KSPSetOptionsPrefix(ksp_, "ppe_"));
+  PetscCall(KSPSetType(ksp_, KSPCG));
+  PetscCall(KSPGetPC(ksp_, &pc));
+  PetscCall(PetscHasExternalPackage("hypre", &hypre));
+  PetscCall(PCSetType(pc, hypre ? PCHYPRE : PCGAMG));
+  PetscCall(KSPSetNormType(ksp_, KSP_NORM_UNPRECONDITIONED)); // the true residual, not AMG's (notes)
+  PetscCall(KSPSetTolerances(ksp_, 1e-8, 1e-50, PETSC_DEFAULT, 500));
+  PetscCall(KSPSetInitialGuessNonzero(ksp_, PETSC_TRUE));
+  PetscCall(KSPSetFromOptions(ksp_));
+  PetscCall(Assemble(P, s));
+  PetscCall(KSPSetOperators(ksp_, A_, A_));
+  PetscCall(KSPSetUp(ksp_));
+  PetscCall(KSPSetUpOnBlocks(ksp_));
+  ksp_rows_ = P.n_own;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// A new matrix per step: the pattern is the pairs inside the support at the intermediate positions, so the
+// operator depends on the particles only (not on when the neighbour lists were built).
+PetscErrorCode Ppe::Assemble(const Particles &P, const PpeSystem &s) {
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogEventBegin(ev_asm_, 0, 0, 0, 0));
+  const PetscInt n = P.n_own;
+  std::vector<PetscInt> dnz(n, 1), onz(n, 0);
+  for (PetscInt a = 0; a < n; ++a)
+    for (PetscInt k = s.offset[a]; k < s.offset[a + 1]; ++k) ++(s.col[k] < n ? dnz[a] : onz[a]);
+  PetscCall(MatDestroy(&A_));
+  PetscCall(MatCreate(P.comm, &A_));
+  PetscCall(MatSetSizes(A_, n, n, PETSC_DETERMINE, PETSC_DETERMINE));
+  PetscCall(MatSetType(A_, MATAIJ));
+  PetscCall(MatSeqAIJSetPreallocation(A_, 0, dnz.data()));
+  PetscCall(MatMPIAIJSetPreallocation(A_, 0, dnz.data(), 0, onz.data()));
+  PetscCall(MatSetOption(A_, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
+  std::vector<PetscInt> cols;
+  std::vector<PetscScalar> vals;
+  for (PetscInt a = 0; a < n; ++a) {
+    const PetscInt row = P.row[a];
+    cols.assign(1, row);
+    vals.assign(1, s.diag[a]);
+    for (PetscInt k = s.offset[a]; k < s.offset[a + 1]; ++k) {
+      cols.push_back(P.row[s.col[k]]);
+      vals.push_back(-s.coef[k]);
+    }
+    PetscCall(MatSetValues(A_, 1, &row, (PetscInt)cols.size(), cols.data(), vals.data(), INSERT_VALUES));
+  }
+  PetscCall(MatAssemblyBegin(A_, MAT_FINAL_ASSEMBLY));
+  PetscCall(MatAssemblyEnd(A_, MAT_FINAL_ASSEMBLY));
+  if (s.singular) {
+    MatNullSpace ns;
+    PetscCall(MatNullSpaceCreate(P.comm, PETSC_TRUE, 0, NULL, &ns));
+    PetscCall(MatSetNullSpace(A_, ns));
+    PetscCall(MatNullSpaceDestroy(&ns));
+  }
+  PetscCall(VecDestroy(&b_));
+  PetscCall(VecDestroy(&x_));
+  PetscCall(MatCreateVecs(A_, &x_, &b_));
+  PetscCall(PetscLogEventEnd(ev_asm_, 0, 0, 0, 0));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode Ppe::Solve(const Particles &P, const PpeSystem &s, std::vector<double> &p, PetscInt *its,
+                          double *residual, bool *ok, std::string *what) {
+  PetscFunctionBeginUser;
+  *ok = true;
+  if (type == Explicit) {
+    PetscCall(SolveExplicit(P, s, p, its, residual));
+    if (!std::isfinite(*residual)) {
+      *ok = false;
+      *what =
+          "explicit pressure iteration (-sph_ppe explicit) produced NaN; try -sph_explicit_omega 0.7 or a "
+          "smaller time step";
+    }
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  PetscCall(Assemble(P, s));
+  PetscScalar *b, *x;
+  PetscCall(VecGetArray(b_, &b));
+  PetscCall(VecGetArray(x_, &x));
+  for (PetscInt a = 0; a < P.n_own; ++a) b[a] = s.rhs[a], x[a] = s.dirichlet[a] ? s.fixed[a] : p[a];
+  PetscCall(VecRestoreArray(x_, &x));
+  PetscCall(VecRestoreArray(b_, &b));
+  if (s.singular) {
+    MatNullSpace ns;
+    PetscCall(MatGetNullSpace(A_, &ns));
+    PetscCall(MatNullSpaceRemove(ns, b_));
+  }
+  KSPConvergedReason reason;
+  PetscCall(PetscLogEventBegin(ev_solve_, 0, 0, 0, 0));
+  // A migration changes the local sizes, which a set-up KSP refuses: reset it (type and options stay).
+  if (P.n_own != ksp_rows_) PetscCall(KSPReset(ksp_));
+  ksp_rows_ = P.n_own;
+  PetscCall(KSPSetOperators(ksp_, A_, A_));
+  PetscCall(KSPSolve(ksp_, b_, x_));
+  PetscCall(PetscLogEventEnd(ev_solve_, 0, 0, 0, 0));
+  PetscCall(KSPGetIterationNumber(ksp_, its));
+  PetscCall(KSPGetConvergedReason(ksp_, &reason));
+  PetscReal rnorm;
+  PetscCall(KSPGetResidualNorm(ksp_, &rnorm));
+  PetscReal bnorm;
+  PetscCall(VecNorm(b_, NORM_2, &bnorm));
+  *residual = bnorm > 0 ? rnorm / bnorm : rnorm;
+  if (reason < 0) {
+    char msg[256];
+    PetscCall(
+        PetscSNPrintf(msg, sizeof msg,
+                      "pressure solve (ppe_) diverged: %s after %d iterations; try -ppe_pc_type hypre, a "
+                      "larger -ppe_ksp_max_it or a smaller time step",
+                      KSPConvergedReasons[reason], (int)*its));
+    *ok = false, *what = msg;
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  const PetscScalar *xr;
+  PetscCall(VecGetArrayRead(x_, &xr));
+  for (PetscInt a = 0; a < P.n_own; ++a) p[a] = xr[a];
+  PetscCall(VecRestoreArrayRead(x_, &xr));
+  PetscCall(P.Refresh(p));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode Ppe::SolveExplicit(const Particles &P, const PpeSystem &s, std::vector<double> &p,
+                                  PetscInt *its, double *residual) {
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogEventBegin(ev_solve_, 0, 0, 0, 0));
+  const PetscInt n = P.n_own;
+  // A consistent right-hand side for a closed box (the constants are the null space).
+  std::vector<double> rhs(s.rhs.begin(), s.rhs.begin() + n);
+  if (s.singular) {
+    double loc[2] = {0, (double)n}, sum[2];
+    for (PetscInt a = 0; a < n; ++a) loc[0] += rhs[a];
+    PetscCallMPI(MPI_Allreduce(loc, sum, 2, MPI_DOUBLE, MPI_SUM, P.comm));
+    for (auto &r : rhs) r -= sum[0] / sum[1];
+  }
+  double bl = 0, bn;
+  for (PetscInt a = 0; a < n; ++a) bl += rhs[a] * rhs[a];
+  PetscCallMPI(MPI_Allreduce(&bl, &bn, 1, MPI_DOUBLE, MPI_SUM, P.comm));
+  bn = std::sqrt(bn);
+  for (PetscInt a = 0; a < n; ++a)
+    if (s.dirichlet[a]) p[a] = s.fixed[a];
+  PetscCall(P.Refresh(p));
+  std::vector<double> pn(n);
+  *its = 0;
+  for (;;) {
+    // Residual of the current iterate and the Jacobi update in one pass.
+    double rl = 0, r;
+    for (PetscInt a = 0; a < n; ++a) {
+      if (s.dirichlet[a]) {
+        pn[a] = s.fixed[a];
+        continue;
+      }
+      double off = 0;
+      for (PetscInt k = s.offset[a]; k < s.offset[a + 1]; ++k) off += s.coef[k] * p[s.col[k]];
+      const double res = rhs[a] + off - s.diag[a] * p[a];
+      rl += res * res;
+      pn[a] = s.diag[a] > 0 ? p[a] + omega * res / s.diag[a] : 0.0;
+    }
+    PetscCallMPI(MPI_Allreduce(&rl, &r, 1, MPI_DOUBLE, MPI_SUM, P.comm));
+    r = std::sqrt(r);
+    *residual = bn > 0 ? r / bn : r;
+    if (monitor)
+      PetscCall(PetscPrintf(P.comm, "  %3d SPH explicit PPE residual norm %.12e ||r||/||b|| %.12e\n",
+                            (int)*its, r, *residual));
+    if (*residual <= rtol || *its >= max_it || !std::isfinite(*residual)) break;
+    for (PetscInt a = 0; a < n; ++a) p[a] = pn[a];
+    PetscCall(P.Refresh(p));
+    ++*its;
+  }
+  PetscCall(PetscLogEventEnd(ev_solve_, 0, 0, 0, 0));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+} // namespace dcflow::sph

@@ -1,0 +1,68 @@
+// The pressure Poisson equation of the ISPH projection (paper eqs. 6-7), the SPH slot -sph_ppe:
+//
+//   sum_b A_ab (p_a - p_b) = S_a,   A_ab = 8 m_b / (rho_a + rho_b)^2  x_ab . grad_a W_ab / (r_ab^2 + eta^2),
+//   S_a = (rho0 - rho~_a) / (rho0 dt^2)                                 (eq. 6 in the SPH Laplacian of eq. 7)
+//
+// Multiplied by -m_a, row a reads sum_b C_ab (p_a - p_b) = -m_a S_a with C_ab = -m_a A_ab = C_ba >= 0 when
+// the reference densities stand in the denominator: a symmetric positive (semi-)definite system, so CG
+// applies. Free-surface particles (p = 0) and the outer wall layers (p given) are Dirichlet: their rows are
+// the identity (scaled like the rest) and their columns move to the right-hand side, which keeps the
+// symmetry. A system without any Dirichlet particle (a closed box) has the constants as its null space; the
+// right-hand side is made consistent before the solve.
+//
+//   assembled  the matrix as a parallel MATAIJ whose columns include the ghost particles (global row numbers
+//              travel with the halo), solved by the ppe_ KSP: any -ppe_ksp_type / -ppe_pc_type (CG + hypre
+//              BoomerAMG by default, as for the LES).
+//   explicit   the paper's Farahani iteration, eq. 7: p_a <- (-m_a S_a + sum_b C_ab p_b) / sum_b C_ab, which
+//   is
+//              a Jacobi sweep (eq. 7's beta = 1), relaxed by omega, from the last step's pressure, until the
+//              relative residual drops below -sph_explicit_rtol or -sph_explicit_max_it sweeps are done.
+#pragma once
+#include "sph/particles.hpp"
+#include <petscksp.h>
+#include <string>
+
+namespace dcflow::sph {
+
+// One row per owned particle: its neighbours (local indices, owned or ghost) with C_ab, the row sum D_a (over
+// every neighbour, Dirichlet ones included), the right-hand side, and the Dirichlet flags (owned and ghosts).
+struct PpeSystem {
+  std::vector<PetscInt> offset, col; // CSR over owned rows, non-Dirichlet neighbours only
+  std::vector<double> coef, diag, rhs;
+  std::vector<PetscInt> dirichlet; // n_all: 0 unknown, 1 free surface, 2 wall out of reach (not in the
+                                   // system), 3 wall dummy (pressure extrapolated from the first wall layer)
+  std::vector<double> fixed; // n_all: the pressure of a Dirichlet particle
+  bool singular = false;     // no Dirichlet particle on any rank
+};
+
+class Ppe {
+public:
+  enum Type { Assembled = 0, Explicit = 1 };
+  ~Ppe() { (void)Destroy(); }
+  PetscErrorCode Destroy();
+  PetscErrorCode SetFromOptions();
+  // Creates the ppe_ KSP (assembled) and sets it up on a first system, so that every solver option is read
+  // now.
+  PetscErrorCode SetUp(const Particles &P, const PpeSystem &s);
+  // Solves for the owned pressures in p (the last step's pressure on entry: the initial guess); refreshes the
+  // ghosts of p. ok = false with a one-line message when the solve diverged.
+  PetscErrorCode Solve(const Particles &P, const PpeSystem &s, std::vector<double> &p, PetscInt *its,
+                       double *residual, bool *ok, std::string *what);
+  Type type = Assembled;
+  const char *TypeName() const;
+  PetscInt max_it = 2000;
+  double rtol = 1e-6, omega = 1.0;
+  PetscBool monitor = PETSC_FALSE;
+
+private:
+  KSP ksp_ = nullptr;
+  Mat A_ = nullptr;
+  Vec b_ = nullptr, x_ = nullptr;
+  PetscInt ksp_rows_ = -1;
+  PetscLogEvent ev_asm_ = 0, ev_solve_ = 0;
+  PetscErrorCode Assemble(const Particles &P, const PpeSystem &s);
+  PetscErrorCode SolveExplicit(const Particles &P, const PpeSystem &s, std::vector<double> &p, PetscInt *its,
+                               double *residual);
+};
+
+} // namespace dcflow::sph

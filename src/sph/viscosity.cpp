@@ -1,0 +1,74 @@
+// Effect viscosity, ISPH (paper eq. 2, Cleary 1997 / Morris, Fox & Zhu 1997):
+//
+//   (div tau / rho)_a = sum_b m_b (mu_a + mu_b) u_ab / (rho_a rho_b (r_ab^2 + eta^2)) x_ab . grad_a W_ab,
+//
+// eta^2 = 0.01 h^2. Wall particles of a no-slip wall carry the fluid particle's velocity mirrored through the
+// wall line (Morris et al. 1997, eq. 31): u_ab = beta u_a with beta = min(1.5, 1 + d_b / d_a), d the
+// distances to the wall line, so the no-slip condition holds on the line itself, not on the first wall layer.
+// A slip wall exerts no shear (its particles are left out of this sum). Stable for dt <= 0.125 h^2 / nu (the
+// dt rule).
+#include "common/log.hpp"
+#include "sph/forces.hpp"
+#include <algorithm>
+#include <cmath>
+
+namespace dcflow::sph {
+
+namespace {
+// Distance from (x, y) to the wall line of a side, positive on the fluid side.
+double WallDistance(const Scene &s, int side, double x, double y) {
+  switch (side) {
+  case Left:
+    return x;
+  case Right:
+    return s.lx - x;
+  case Bottom:
+    return y;
+  default:
+    return s.ly - y;
+  }
+}
+} // namespace
+
+PetscErrorCode ViscosityPredict(const Context &c, double dt, std::vector<double> &us,
+                                std::vector<double> &vs) {
+  PetscLogEvent ev;
+  PetscFunctionBeginUser;
+  PetscCall(LogEvent("Viscosity", &ev));
+  PetscCall(PetscLogEventBegin(ev, 0, 0, 0, 0));
+  const Particles &P = *c.P;
+  const NeighbourList &nl = *c.nl;
+  const double support = c.kernel->Support();
+  std::vector<double> ax(P.n_own, 0), ay(P.n_own, 0);
+  for (PetscInt a = 0; a < P.n_own; ++a) {
+    if (P.kind[a] != FluidParticle) continue;
+    double sx = 0, sy = 0;
+    for (int k = nl.offset[a]; k < nl.offset[a + 1]; ++k) {
+      const int b = nl.index[k];
+      const double xab = P.x[a] - P.x[b], yab = P.y[a] - P.y[b], r2 = xab * xab + yab * yab;
+      if (r2 >= support * support) continue;
+      double gx, gy;
+      c.kernel->Grad(xab, yab, &gx, &gy);
+      double uab, vab, mub = c.mu[b];
+      if (P.kind[b] == FluidParticle)
+        uab = us[a] - us[b], vab = vs[a] - vs[b];
+      else {
+        const int side = (int)P.kind[b] - 1;
+        if (!c.noslip[side]) continue;
+        const double da = std::max(WallDistance(*c.scene, side, P.x[a], P.y[a]), 0.1 * c.dx),
+                     db = -WallDistance(*c.scene, side, P.x[b], P.y[b]);
+        const double beta = std::min(1.5, 1.0 + std::max(db, 0.0) / da);
+        uab = beta * us[a], vab = beta * vs[a], mub = c.mu[a];
+      }
+      const double f =
+          c.mass[b] * (c.mu[a] + mub) / (c.rho0[a] * c.rho0[b] * (r2 + c.eta2)) * (xab * gx + yab * gy);
+      sx += f * uab, sy += f * vab;
+    }
+    ax[a] = sx, ay[a] = sy;
+  }
+  for (PetscInt a = 0; a < P.n_own; ++a) us[a] += dt * ax[a], vs[a] += dt * ay[a];
+  PetscCall(PetscLogEventEnd(ev, 0, 0, 0, 0));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+} // namespace dcflow::sph
