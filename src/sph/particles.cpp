@@ -92,6 +92,34 @@ void Particles::SortOwned() {
   }
 }
 
+// Owned state to the swarm's fields (to_swarm) or back.
+PetscErrorCode Particles::SwarmCopy(bool to_swarm) {
+  PetscReal *c, *vel, *pr;
+  PetscInt *ph, *kd, *id;
+  PetscFunctionBeginUser;
+  PetscCall(DMSwarmGetField(swarm_, DMSwarmPICField_coor, NULL, NULL, (void **)&c));
+  PetscCall(DMSwarmGetField(swarm_, "velocity", NULL, NULL, (void **)&vel));
+  PetscCall(DMSwarmGetField(swarm_, "pressure", NULL, NULL, (void **)&pr));
+  PetscCall(DMSwarmGetField(swarm_, "phase", NULL, NULL, (void **)&ph));
+  PetscCall(DMSwarmGetField(swarm_, "kind", NULL, NULL, (void **)&kd));
+  PetscCall(DMSwarmGetField(swarm_, "gid", NULL, NULL, (void **)&id));
+  for (PetscInt a = 0; a < n_own; ++a)
+    if (to_swarm) {
+      c[2 * a] = x[a], c[2 * a + 1] = y[a], vel[2 * a] = u[a], vel[2 * a + 1] = v[a], pr[a] = p[a];
+      ph[a] = phase[a], kd[a] = kind[a], id[a] = gid[a];
+    } else {
+      x[a] = c[2 * a], y[a] = c[2 * a + 1], u[a] = vel[2 * a], v[a] = vel[2 * a + 1], p[a] = pr[a];
+      phase[a] = ph[a], kind[a] = kd[a], gid[a] = id[a];
+    }
+  PetscCall(DMSwarmRestoreField(swarm_, "gid", NULL, NULL, (void **)&id));
+  PetscCall(DMSwarmRestoreField(swarm_, "kind", NULL, NULL, (void **)&kd));
+  PetscCall(DMSwarmRestoreField(swarm_, "phase", NULL, NULL, (void **)&ph));
+  PetscCall(DMSwarmRestoreField(swarm_, "pressure", NULL, NULL, (void **)&pr));
+  PetscCall(DMSwarmRestoreField(swarm_, "velocity", NULL, NULL, (void **)&vel));
+  PetscCall(DMSwarmRestoreField(swarm_, DMSwarmPICField_coor, NULL, NULL, (void **)&c));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode Particles::Migrate(bool *ok, std::string *what) {
   PetscLogEvent ev;
   PetscFunctionBeginUser;
@@ -121,26 +149,7 @@ PetscErrorCode Particles::Migrate(bool *ok, std::string *what) {
   PetscCallMPI(MPI_Allreduce(&n_own, &expected, 1, MPIU_INT, MPI_SUM, comm));
   if (n_global == 0) n_global = expected;
   PetscCall(DMSwarmSetLocalSizes(swarm_, n_own, 16));
-  {
-    PetscReal *c, *vel, *pr;
-    PetscInt *ph, *kd, *id;
-    PetscCall(DMSwarmGetField(swarm_, DMSwarmPICField_coor, NULL, NULL, (void **)&c));
-    PetscCall(DMSwarmGetField(swarm_, "velocity", NULL, NULL, (void **)&vel));
-    PetscCall(DMSwarmGetField(swarm_, "pressure", NULL, NULL, (void **)&pr));
-    PetscCall(DMSwarmGetField(swarm_, "phase", NULL, NULL, (void **)&ph));
-    PetscCall(DMSwarmGetField(swarm_, "kind", NULL, NULL, (void **)&kd));
-    PetscCall(DMSwarmGetField(swarm_, "gid", NULL, NULL, (void **)&id));
-    for (PetscInt a = 0; a < n_own; ++a) {
-      c[2 * a] = x[a], c[2 * a + 1] = y[a], vel[2 * a] = u[a], vel[2 * a + 1] = v[a], pr[a] = p[a];
-      ph[a] = phase[a], kd[a] = kind[a], id[a] = gid[a];
-    }
-    PetscCall(DMSwarmRestoreField(swarm_, "gid", NULL, NULL, (void **)&id));
-    PetscCall(DMSwarmRestoreField(swarm_, "kind", NULL, NULL, (void **)&kd));
-    PetscCall(DMSwarmRestoreField(swarm_, "phase", NULL, NULL, (void **)&ph));
-    PetscCall(DMSwarmRestoreField(swarm_, "pressure", NULL, NULL, (void **)&pr));
-    PetscCall(DMSwarmRestoreField(swarm_, "velocity", NULL, NULL, (void **)&vel));
-    PetscCall(DMSwarmRestoreField(swarm_, DMSwarmPICField_coor, NULL, NULL, (void **)&c));
-  }
+  PetscCall(SwarmCopy(true));
   PetscCall(DMSwarmMigrate(swarm_, PETSC_TRUE));
   ++migrations;
   PetscInt nl, ng;
@@ -158,26 +167,7 @@ PetscErrorCode Particles::Migrate(bool *ok, std::string *what) {
     PetscFunctionReturn(PETSC_SUCCESS);
   }
   SetOwned(nl);
-  {
-    PetscReal *c, *vel, *pr;
-    PetscInt *ph, *kd, *id;
-    PetscCall(DMSwarmGetField(swarm_, DMSwarmPICField_coor, NULL, NULL, (void **)&c));
-    PetscCall(DMSwarmGetField(swarm_, "velocity", NULL, NULL, (void **)&vel));
-    PetscCall(DMSwarmGetField(swarm_, "pressure", NULL, NULL, (void **)&pr));
-    PetscCall(DMSwarmGetField(swarm_, "phase", NULL, NULL, (void **)&ph));
-    PetscCall(DMSwarmGetField(swarm_, "kind", NULL, NULL, (void **)&kd));
-    PetscCall(DMSwarmGetField(swarm_, "gid", NULL, NULL, (void **)&id));
-    for (PetscInt a = 0; a < n_own; ++a) {
-      x[a] = c[2 * a], y[a] = c[2 * a + 1], u[a] = vel[2 * a], v[a] = vel[2 * a + 1], p[a] = pr[a];
-      phase[a] = ph[a], kind[a] = kd[a], gid[a] = id[a];
-    }
-    PetscCall(DMSwarmRestoreField(swarm_, "gid", NULL, NULL, (void **)&id));
-    PetscCall(DMSwarmRestoreField(swarm_, "kind", NULL, NULL, (void **)&kd));
-    PetscCall(DMSwarmRestoreField(swarm_, "phase", NULL, NULL, (void **)&ph));
-    PetscCall(DMSwarmRestoreField(swarm_, "pressure", NULL, NULL, (void **)&pr));
-    PetscCall(DMSwarmRestoreField(swarm_, "velocity", NULL, NULL, (void **)&vel));
-    PetscCall(DMSwarmRestoreField(swarm_, DMSwarmPICField_coor, NULL, NULL, (void **)&c));
-  }
+  PetscCall(SwarmCopy(false));
   SortOwned();
   PetscCallMPI(MPI_Exscan(&n_own, &row_offset, 1, MPIU_INT, MPI_SUM, comm));
   PetscMPIInt rank;

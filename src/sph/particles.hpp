@@ -75,6 +75,7 @@ private:
   std::vector<std::vector<double> *> Reals() { return {&x, &y, &u, &v, &p}; }
   std::vector<std::vector<PetscInt> *> Ints() { return {&phase, &kind, &gid, &row}; }
   void SortOwned();
+  PetscErrorCode SwarmCopy(bool to_swarm);
 };
 
 } // namespace dcflow::sph

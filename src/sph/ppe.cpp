@@ -53,23 +53,12 @@ PetscErrorCode Ppe::SetFromOptions() {
 }
 
 PetscErrorCode Ppe::SetUp(const Particles &P, const PpeSystem &s) {
-  PC pc;
-  PetscBool hypre;
   PetscFunctionBeginUser;
   PetscCall(LogEvent("PPESolve", &ev_solve_));
   if (type == Explicit) PetscFunctionReturn(PETSC_SUCCESS);
   PetscCall(LogEvent("PPEAssemble", &ev_asm_));
   PetscCall(SolverCheckTypes("ppe_"));
-  PetscCall(KSPCreate(P.comm, &ksp_));
-  PetscCall(KSPSetOptionsPrefix(ksp_, "ppe_"));
-  PetscCall(KSPSetType(ksp_, KSPCG));
-  PetscCall(KSPGetPC(ksp_, &pc));
-  PetscCall(PetscHasExternalPackage("hypre", &hypre));
-  PetscCall(PCSetType(pc, hypre ? PCHYPRE : PCGAMG));
-  PetscCall(KSPSetNormType(ksp_, KSP_NORM_UNPRECONDITIONED)); // the true residual, not AMG's (notes)
-  PetscCall(KSPSetTolerances(ksp_, 1e-8, 1e-50, PETSC_DEFAULT, 500));
-  PetscCall(KSPSetInitialGuessNonzero(ksp_, PETSC_TRUE));
-  PetscCall(KSPSetFromOptions(ksp_));
+  PetscCall(PpeKspCreate(P.comm, &ksp_));
   PetscCall(Assemble(P, s));
   PetscCall(KSPSetOperators(ksp_, A_, A_));
   PetscCall(KSPSetUp(ksp_));

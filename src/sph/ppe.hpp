@@ -31,8 +31,8 @@ struct PpeSystem {
   std::vector<double> coef, diag, rhs;
   std::vector<PetscInt> dirichlet; // n_all: 0 unknown, 1 free surface, 2 wall out of reach (not in the
                                    // system), 3 wall dummy (pressure extrapolated from the first wall layer)
-  std::vector<double> fixed; // n_all: the pressure of a Dirichlet particle
-  bool singular = false;     // no Dirichlet particle on any rank
+  std::vector<double> fixed;       // n_all: the pressure of a Dirichlet particle
+  bool singular = false;           // no Dirichlet particle on any rank
 };
 
 class Ppe {
