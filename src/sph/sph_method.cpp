@@ -78,7 +78,7 @@ private:
   PpeSystem sys_;
   // Diagnostics of the last step.
   PetscInt n_surface_ = 0, crossings_ = 0, missed_ = 0;
-  double rho_err_ = 0, ppe_res_ = 0, acc_max_ = 0;
+  double rho_err_ = 0, ppe_res_ = 0, acc_max_ = 0, body_max_ = 0;
   PetscLogEvent ev_nbr_ = 0, ev_cont_ = 0, ev_grad_ = 0;
 
   double Radius() const { return kernel_obj_->Support() + skin_ * ex_; }
@@ -377,6 +377,7 @@ PetscErrorCode SphMethod::StableDt(DtLimit *lim) {
   const double wave = gravity_ ? std::sqrt(std::fabs(scene_->gprime) * scene_->H) : 0.0;
   if (std::max(g[0], wave) > 0) lim->Min(cfl_ * h_ / std::max(g[0], wave), g[0] >= wave ? "cfl" : "wave");
   if (acc_max_ > 0) lim->Min(0.25 * std::sqrt(h_ / acc_max_), "force");
+  body_max_ = g[1]; // the largest body force (the buoyancy under -sph_buoyancy reduced)
   if (g[1] > 0) lim->Min(0.25 * std::sqrt(h_ / g[1]), "gravity");
   if (viscosity_) {
     const double nu = std::max(scene_->dense.nu, scene_->Void() ? 0.0 : scene_->ambient.nu);
@@ -417,7 +418,7 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
     for (PetscInt a = 0; a < P_.n_own; ++a) umax = std::max(umax, std::hypot(P_.u[a], P_.v[a]));
     PetscCallMPI(MPI_Allreduce(&umax, &gumax, 1, MPI_DOUBLE, MPI_MAX, P_.comm));
     PetscCall(MaxDisplacement(P_.x, P_.y, &disp));
-    const double reach = disp + 1.25 * dt * (gumax + (scene_->gravity + acc_max_) * dt);
+    const double reach = disp + 1.25 * dt * (gumax + (body_max_ + acc_max_) * dt);
     if (rebuild_next_ || since_build_ >= search_every_ || reach > half_skin) PetscCall(Rebuild(&ok, &what));
     if (!ok) {
       res->ok = false, res->what = what;
