@@ -24,13 +24,20 @@
 
 namespace dcflow::sph {
 
+// What the solve does with a particle.
+enum PpeRow : PetscInt {
+  RowSolved = 0,  // an unknown
+  RowSurface = 1, // free surface (or a wall touching only the surface): p = 0
+  RowOutside = 2, // a wall particle out of the fluid's reach: not in the system at all
+  RowGiven = 3    // an outer wall layer: p given (extrapolated from the first wall layer)
+};
+
 // One row per owned particle: its neighbours (local indices, owned or ghost) with C_ab, the row sum D_a (over
 // every neighbour, Dirichlet ones included), the right-hand side, and the Dirichlet flags (owned and ghosts).
 struct PpeSystem {
   std::vector<PetscInt> offset, col; // CSR over owned rows, non-Dirichlet neighbours only
   std::vector<double> coef, diag, rhs;
-  std::vector<PetscInt> dirichlet; // n_all: 0 unknown, 1 free surface, 2 wall out of reach (not in the
-                                   // system), 3 wall dummy (pressure extrapolated from the first wall layer)
+  std::vector<PetscInt> dirichlet; // n_all, a PpeRow: nonzero = not an unknown of the solve
   std::vector<double> fixed;       // n_all: the pressure of a Dirichlet particle
   bool singular = false;           // no Dirichlet particle on any rank
 };

@@ -61,6 +61,7 @@ private:
   std::vector<std::string> effects_;
   bool viscosity_ = false, gravity_ = false, free_surface_ = false;
   double ex_ = 0, ey_ = 0, h_ = 0;
+  PetscInt nx_ = 0, ny_ = 0; // the lattice: particle columns and rows in the box
   PetscInt n_fluid_ = 0, n_wall_ = 0;
   std::unique_ptr<Kernel> kernel_obj_;
   Particles P_;
@@ -200,8 +201,9 @@ PetscErrorCode SphMethod::SetUp(const Scene &scene) {
   viscosity_ = scene.effects.Has("viscosity");
   free_surface_ = scene.Void() || scene.bc[Top] == Bc::Open;
   // The lattice: as close to dx as divides the box.
-  const PetscInt nx = std::max<PetscInt>(1, (PetscInt)std::lround(scene.lx / dx_)),
-                 ny = std::max<PetscInt>(1, (PetscInt)std::lround(scene.ly / dx_));
+  nx_ = std::max<PetscInt>(1, (PetscInt)std::lround(scene.lx / dx_));
+  ny_ = std::max<PetscInt>(1, (PetscInt)std::lround(scene.ly / dx_));
+  const PetscInt nx = nx_, ny = ny_;
   DcCheckInput(nx * (double)ny <= 2e8, "option -sph_dx %.6g: more than 2e8 particles", (double)dx_);
   ex_ = scene.lx / nx, ey_ = scene.ly / ny;
   DcCheckInput(
@@ -290,7 +292,7 @@ PetscErrorCode SphMethod::SetUp(const Scene &scene) {
   sys_.offset.assign(P_.n_own + 1, 0);
   sys_.diag.assign(P_.n_own, 1.0);
   sys_.rhs.assign(P_.n_own, 0.0);
-  sys_.dirichlet.assign(P_.n_all, 0);
+  sys_.dirichlet.assign(P_.n_all, RowSolved);
   sys_.fixed.assign(P_.n_all, 0.0);
   sys_.col.clear(), sys_.coef.clear();
   PetscCall(ppe_.SetUp(P_, sys_));
@@ -311,9 +313,7 @@ PetscErrorCode SphMethod::Constants() {
 
 PetscErrorCode SphMethod::Rebuild(bool *ok, std::string *what) {
   PetscFunctionBeginUser;
-  P_.n_all = P_.n_own; // drop the ghosts; the owned state is what migrates
-  for (auto *f : {&P_.x, &P_.y, &P_.u, &P_.v, &P_.p}) f->resize(P_.n_own);
-  for (auto *f : {&P_.phase, &P_.kind, &P_.gid, &P_.row}) f->resize(P_.n_own);
+  P_.SetOwned(P_.n_own); // drop the ghosts: the owned state is what migrates
   PetscCall(P_.Migrate(ok, what));
   if (!*ok) PetscFunctionReturn(PETSC_SUCCESS);
   PetscCall(P_.BuildHalo(Radius()));
@@ -324,8 +324,7 @@ PetscErrorCode SphMethod::Rebuild(bool *ok, std::string *what) {
   // Partners of the outer wall layers: the first-layer wall particle at the position clamped to the band next
   // to the fluid box (owned or ghost: within two spacings, so inside the halo).
   {
-    const Scene &s = *scene_;
-    const PetscInt nx = std::lround(s.lx / ex_), ny = std::lround(s.ly / ey_), W = nx + 2 * layers_ + 2;
+    const PetscInt nx = nx_, ny = ny_, W = nx + 2 * layers_ + 2;
     auto key = [&](PetscInt i, PetscInt j) { return (j + layers_ + 1) * W + (i + layers_ + 1); };
     std::unordered_map<PetscInt, PetscInt> at;
     std::vector<std::pair<PetscInt, PetscInt>> ij(P_.n_all, {0, 0});
@@ -457,7 +456,7 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
   const size_t npairs = nl_.index.size();
   pairF_.resize(npairs), pairGx_.resize(npairs), pairGy_.resize(npairs);
   std::vector<double> src(n);
-  sys_.dirichlet.assign(N, 0);
+  sys_.dirichlet.assign(N, RowSolved);
   double rho_err = 0;
   PetscInt nsurf = 0;
   const Scene &sc = *scene_;
@@ -476,12 +475,13 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
       K.Grad(xab, yab, &gx, &gy);
       divr -= V * (xab * gx + yab * gy);
     };
-    if (free_surface_ && fluid_a) { // the particle's own images
-      const double xm = mx == 1 ? -xa : 2 * sc.lx - xa, ym = my == 1 ? -ya : 2 * sc.ly - ya;
-      if (mx) image(xm, ya);
-      if (my) image(xa, ym);
+    auto images = [&](double xb, double yb) { // of a fluid particle in the one or two walls next to a
+      const double xm = mx == 1 ? -xb : 2 * sc.lx - xb, ym = my == 1 ? -yb : 2 * sc.ly - yb;
+      if (mx) image(xm, yb);
+      if (my) image(xb, ym);
       if (mx && my) image(xm, ym);
-    }
+    };
+    if (free_surface_ && fluid_a) images(xa, ya); // the particle's own
     for (int k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k) {
       const int b = nl_.index[k];
       const double xab = xs_[a] - xs_[b], yab = ys_[a] - ys_[b], r2 = xab * xab + yab * yab;
@@ -491,15 +491,12 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
       div += V * ((us_[a] - us_[b]) * gx + (vs_[a] - vs_[b]) * gy);
       if (!free_surface_ || !fluid_a || P_.kind[b] != FluidParticle) continue;
       divr -= V * (xab * gx + yab * gy);
-      const double xm = mx == 1 ? -xs_[b] : 2 * sc.lx - xs_[b], ym = my == 1 ? -ys_[b] : 2 * sc.ly - ys_[b];
-      if (mx) image(xm, ys_[b]);
-      if (my) image(xs_[b], ym);
-      if (mx && my) image(xm, ym);
+      images(xs_[b], ys_[b]);
     }
     rhot_[a] = ctx_.rho0[a] * (1 + dt * div);
     src[a] = -div / dt; // (rho0 - rho~) / (rho0 dt^2)
     rho_err = std::max(rho_err, std::fabs(dt * div));
-    if (free_surface_ && fluid_a && divr < fs_thresh_) sys_.dirichlet[a] = 1, ++nsurf;
+    if (free_surface_ && fluid_a && divr < fs_thresh_) sys_.dirichlet[a] = RowSurface, ++nsurf;
   }
   PetscCall(P_.RefreshInt(sys_.dirichlet));
   // Walls: out of the fluid's reach, not in the system; next to free-surface fluid only (a wall above the
@@ -511,16 +508,17 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
     for (int k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k) {
       const int b = nl_.index[k];
       if (pairF_[k] == 0 || P_.kind[b] != FluidParticle) continue;
-      fluid = true, interior |= sys_.dirichlet[b] == 0;
+      fluid = true, interior |= sys_.dirichlet[b] == RowSolved;
     }
-    sys_.dirichlet[a] = !fluid ? 2 : (!interior ? 1 : (partner_[a] >= 0 ? 3 : 0));
+    sys_.dirichlet[a] =
+        !fluid ? RowOutside : (!interior ? RowSurface : (partner_[a] >= 0 ? RowGiven : RowSolved));
   }
   // Pressures of the Dirichlet particles: 0 on the free surface; on an outer wall layer the last step's
   // pressure of its partner in the first layer plus the hydrostatic difference (the outer layers' own SPH
   // Laplacian is cut by the end of the wall, so they do not solve the PPE: Shao & Lo 2003's dummy particles).
   sys_.fixed.assign(N, 0.0);
   for (PetscInt a = 0; a < n; ++a)
-    if (sys_.dirichlet[a] == 3) {
+    if (sys_.dirichlet[a] == RowGiven) {
       const PetscInt q = partner_[a];
       sys_.fixed[a] =
           P_.p[q] + (gravity_ ? scene_->gravity * (ctx_.rho0[a] - ctx_.rho_ref) * (P_.y[q] - P_.y[a]) : 0.0);
@@ -542,7 +540,7 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
     double D = 0, rhs = -ctx_.mass[a] * src[a];
     for (int k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k) {
       const int b = nl_.index[k];
-      if (pairF_[k] == 0 || sys_.dirichlet[b] == 2) continue;
+      if (pairF_[k] == 0 || sys_.dirichlet[b] == RowOutside) continue;
       const double rs = ctx_.rho0[a] + ctx_.rho0[b];
       const double C = -8 * ctx_.mass[a] * ctx_.mass[b] / (rs * rs) * pairF_[k];
       D += C;
@@ -562,12 +560,12 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
     PetscCallMPI(MPI_Allreduce(&dl, &dg, 1, MPI_DOUBLE, MPI_MAX, P_.comm));
     PetscInt nd = 0, gnd;
     for (PetscInt a = 0; a < n; ++a)
-      if (!sys_.dirichlet[a] && sys_.diag[a] <= 0) sys_.dirichlet[a] = 1; // isolated: p = 0
+      if (!sys_.dirichlet[a] && sys_.diag[a] <= 0) sys_.dirichlet[a] = RowSurface; // isolated: p = 0
     PetscCall(P_.RefreshInt(sys_.dirichlet));
     for (PetscInt a = 0; a < n; ++a)
       if (sys_.dirichlet[a]) {
         sys_.diag[a] = dg > 0 ? dg : 1.0, sys_.rhs[a] = sys_.diag[a] * sys_.fixed[a];
-        nd += sys_.dirichlet[a] != 2 ? 1 : 0;
+        nd += sys_.dirichlet[a] != RowOutside ? 1 : 0;
       }
     PetscCallMPI(MPI_Allreduce(&nd, &gnd, 1, MPIU_INT, MPI_SUM, P_.comm));
     sys_.singular = gnd == 0;
@@ -652,7 +650,7 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
       for (int k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k) {
         if (pairF_[k] == 0) continue;
         const int b = nl_.index[k];
-        near_surface |= sys_.dirichlet[b] == 1 && P_.kind[b] == FluidParticle;
+        near_surface |= sys_.dirichlet[b] == RowSurface && P_.kind[b] == FluidParticle;
         const double r = std::hypot(xs_[a] - xs_[b], ys_[a] - ys_[b]), q = K.W(r) / w0;
         const double f = V * (1 + 0.2 * q * q * q * q);
         cx += f * pairGx_[k], cy += f * pairGy_[k];
@@ -697,7 +695,6 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
   PetscCall(P_.Refresh(P_.u, P_.v));
   PetscCall(P_.Refresh(P_.p));
   ++since_build_, dt_prev_ = dt;
-  (void)t;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -759,9 +756,9 @@ PetscErrorCode SphMethod::WriteFields(PetscViewer h5, const char *group, bool ch
   for (PetscInt a = 0; a < n; ++a)
     rho[a] = ctx_.rho0[a], ph[a] = (double)P_.phase[a], kd[a] = (double)P_.kind[a], id[a] = (double)P_.gid[a];
   std::vector<std::pair<const char *, const double *>> f = {
-      {"x", P_.x.data()},  {"y", P_.y.data()},   {"u", P_.u.data()},  {"v", P_.v.data()}, {"p", P_.p.data()},
-      {"rho", rho.data()}, {"phase", ph.data()}, {"kind", kd.data()}, {"id", id.data()}};
-  if (checkpoint) f.erase(f.begin() + 5); // rho follows from the phase
+      {"x", P_.x.data()}, {"y", P_.y.data()},   {"u", P_.u.data()},  {"v", P_.v.data()},
+      {"p", P_.p.data()}, {"phase", ph.data()}, {"kind", kd.data()}, {"id", id.data()}};
+  if (!checkpoint) f.emplace_back("rho", rho.data()); // a checkpoint derives it from the phase
   PetscCall(PetscViewerHDF5PushGroup(h5, group));
   for (auto &[name, data] : f) {
     Vec w;
@@ -849,8 +846,8 @@ PetscErrorCode SphMethod::Restart(PetscViewer h5) {
   bool ok;
   std::string what;
   PetscCall(Rebuild(&ok, &what));
-  DcCheckInput(ok, "option -restart: %s", what.c_str());
-  rebuild_next_ = true;
+  DcCheckInput(ok, "option -restart: %s",
+               what.c_str()); // re-partitioned, as the unbroken run's next step does
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
