@@ -10,7 +10,7 @@ Moyce (1952) over the tabulated T the tank allows (tests/validation/check_dam_br
 bench/results/accuracy_cost[_TAG].{csv,md,png}. SPH points join when the ISPH method lands.
 """
 import argparse, csv, json, os, shutil, subprocess, sys
-from benchlib import DCFLOW, ENV, MPIEXEC, interp, machine as machine_line
+from benchlib import DCFLOW, ENV, MPIEXEC, interp, machine as machine_line, write_csv
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -77,13 +77,8 @@ for g in a.les_dam.split(","):
     print(f"  dam {g}: {rows[-1]['core_s']:.1f} core-s, error {rows[-1]['error']:.4f}", flush=True)
 
 name = os.path.join(root, "bench", "results", "accuracy_cost" + (("_" + a.tag) if a.tag else ""))
-keys = list(rows[0].keys())
-with open(name + ".csv", "w") as f:
-    f.write(f"# machine: {machine}; {a.ranks} ranks\n# command: bench/accuracy_cost.py {' '.join(sys.argv[1:])}\n")
-    w = csv.DictWriter(f, keys)
-    w.writeheader()
-    for r in rows:
-        w.writerow({k: (f"{v:.5g}" if isinstance(v, float) else v) for k, v in r.items()})
+write_csv(name + ".csv", rows, [f"machine: {machine}; {a.ranks} ranks",
+                                 f"command: bench/accuracy_cost.py {' '.join(sys.argv[1:])}"], digits=5)
 with open(name + ".md", "w") as f:
     f.write(f"Machine: {machine}; {a.ranks} ranks.\n\n| case | method | resolution | core-s | error | error of | Fr (nose) |\n"
             "|---|---|---|---|---|---|---|\n")

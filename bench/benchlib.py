@@ -28,3 +28,37 @@ def interp(ts, xs, t):
             w = (t - ts[k - 1]) / (ts[k] - ts[k - 1])
             return xs[k - 1] + w * (xs[k] - xs[k - 1])
     return None
+
+
+def read_log_view(path):
+    """-log_view's ascii_csv: {(stage, event): time in s of the slowest rank}."""
+    import csv
+    t = {}
+    for r in csv.reader(open(path)):
+        if len(r) < 5 or r[0] == "Stage Name":
+            continue
+        t[(r[0], r[1])] = max(t.get((r[0], r[1]), 0.0), float(r[4]))
+    return t
+
+
+def add_speedups(rows, group):
+    """Speed-up and efficiency of every row against the fewest ranks of its group (rows with the same group(row));
+    nan when the group ran on one rank count only."""
+    for r in rows:
+        same = [q for q in rows if group(q) == group(r)]
+        base = min(same, key=lambda q: q["ranks"])
+        single = len({q["ranks"] for q in same}) == 1
+        r["speedup"] = float("nan") if single else base["s_per_step"] / r["s_per_step"] * base["ranks"]
+        r["efficiency"] = r["speedup"] / r["ranks"]
+
+
+def write_csv(path, rows, header, digits=4):
+    """rows (dicts with the same keys) to path, after '# ' comment lines of header; floats to digits figures."""
+    import csv
+    with open(path, "w") as f:
+        for line in header:
+            f.write(f"# {line}\n")
+        w = csv.DictWriter(f, list(rows[0].keys()))
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: (f"{v:.{digits}g}" if isinstance(v, float) else v) for k, v in r.items()})

@@ -9,7 +9,7 @@ after --warmup steps ... (the first steps include the solver set-up); writes ben
 .md with the machine line. The rank list is free, so the same script runs on a cluster (set MPIEXEC).
 """
 import argparse, csv, json, os, subprocess, sys
-from benchlib import DCFLOW, ENV, MPIEXEC, machine, parse
+from benchlib import DCFLOW, ENV, MPIEXEC, add_speedups, machine, parse, read_log_view, write_csv
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -42,13 +42,7 @@ for grid in a.grids.split(","):
         if p.returncode not in (0, 3):
             print(p.stdout[-2000:], p.stderr[-2000:])
             sys.exit(f"bench: run failed with exit {p.returncode}")
-        # Per stage and event: the slowest rank's time.
-        t = {}
-        for r in csv.reader(open(log)):
-            if len(r) < 5 or r[0] == "Stage Name":
-                continue
-            key = (r[0], r[1])
-            t[key] = max(t.get(key, 0.0), float(r[4]))
+        t = read_log_view(log)
         s = json.load(open(os.path.join(out, "summary.json")))
         d = list(csv.DictReader(open(os.path.join(out, "diagnostics.csv"))))
         its = [float(x["ppe_iterations"]) for x in d[1:]]
@@ -63,21 +57,11 @@ for grid in a.grids.split(","):
         print(f"  {grid} on {n}: {step * 1e3:.2f} ms/step, {row['us_per_cell_step']:.3f} us/cell-step, PPE "
               f"{row['ppe_its_mean']:.1f} its, {row['mem_bytes_per_cell']:.0f} B/cell", flush=True)
 
-for r in rows:
-    base = [q for q in rows if q["grid"] == r["grid"] and q["ranks"] == min(x["ranks"] for x in rows)]
-    single = len({q["ranks"] for q in rows if q["grid"] == r["grid"]}) == 1
-    r["speedup"] = float("nan") if single else base[0]["s_per_step"] / r["s_per_step"] * base[0]["ranks"]
-    r["efficiency"] = r["speedup"] / r["ranks"]
+add_speedups(rows, lambda r: r["grid"])
 
 name = os.path.join(root, "bench", "results", "les_bench" + (("_" + a.tag) if a.tag else ""))
-keys = list(rows[0].keys())
-with open(name + ".csv", "w") as f:
-    f.write(f"# machine: {machine()}; PETSc {s.get('petsc_version', '?').strip()}\n")
-    f.write(f"# command: bench/les_bench.py {' '.join(argv)}\n")
-    w = csv.DictWriter(f, keys)
-    w.writeheader()
-    for r in rows:
-        w.writerow({k: (f"{v:.4g}" if isinstance(v, float) else v) for k, v in r.items()})
+write_csv(name + ".csv", rows, [f"machine: {machine()}; PETSc {s.get('petsc_version', '?').strip()}",
+                                 f"command: bench/les_bench.py {' '.join(argv)}"])
 with open(name + ".md", "w") as f:
     f.write(f"Machine: {machine()}; {s.get('petsc_version', '?').strip()}\n\n")
     f.write("| grid | ranks | ms/step | µs/cell-step | core-µs/cell-step | speed-up | PPE its | PPE solve | PPE PC set-up "
