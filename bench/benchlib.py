@@ -62,3 +62,16 @@ def write_csv(path, rows, header, digits=4):
         w.writeheader()
         for r in rows:
             w.writerow({k: (f"{v:.{digits}g}" if isinstance(v, float) else v) for k, v in r.items()})
+
+
+def run_timed(cmd, out, log):
+    """Runs a dcflow command line (exit 0, or 3 at -max_steps) and returns its -log_view times (read_log_view of
+    log), summary.json and diagnostics rows from the output folder out; exits the script when the run failed."""
+    import csv, json, subprocess
+    print("bench:", " ".join(cmd), flush=True)
+    p = subprocess.run(cmd, capture_output=True, text=True, env=ENV)
+    if p.returncode not in (0, 3):
+        print(p.stdout[-2000:], p.stderr[-2000:])
+        sys.exit(f"bench: run failed with exit {p.returncode}")
+    s = json.load(open(os.path.join(out, "summary.json")))
+    return read_log_view(log), s, list(csv.DictReader(open(os.path.join(out, "diagnostics.csv"))))

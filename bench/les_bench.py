@@ -8,8 +8,8 @@ Runs the lock exchange (petsc_options/scenes/lock_exchange.opts, methods/les.opt
 after --warmup steps ... (the first steps include the solver set-up); writes bench/results/les_bench[_TAG].csv and
 .md with the machine line. The rank list is free, so the same script runs on a cluster (set MPIEXEC).
 """
-import argparse, csv, json, os, subprocess, sys
-from benchlib import DCFLOW, ENV, MPIEXEC, add_speedups, machine, parse, read_log_view, write_csv
+import argparse, os
+from benchlib import DCFLOW, MPIEXEC, add_speedups, machine, parse, run_timed, write_csv
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -20,7 +20,7 @@ ap.add_argument("--tag", default="")
 ap.add_argument("--scene", default="lock_exchange")
 ap.add_argument("--method", default="les")
 a, extra, argv = parse(ap)
-mpiexec, env, dcflow = MPIEXEC, ENV, DCFLOW
+mpiexec, dcflow = MPIEXEC, DCFLOW
 work = os.path.join(root, "bench", "work")
 os.makedirs(work, exist_ok=True)
 
@@ -37,14 +37,7 @@ for grid in a.grids.split(","):
                          "-options_file", f"{root}/petsc_options/methods/{a.method}.opts", "-les_nx", str(nx),
                          "-les_ny", str(ny), "-max_steps", str(a.steps), "-output_dir", out,
                          "-log_view", f":{log}:ascii_csv"] + extra
-        print("bench:", " ".join(cmd), flush=True)
-        p = subprocess.run(cmd, capture_output=True, text=True, env=env)
-        if p.returncode not in (0, 3):
-            print(p.stdout[-2000:], p.stderr[-2000:])
-            sys.exit(f"bench: run failed with exit {p.returncode}")
-        t = read_log_view(log)
-        s = json.load(open(os.path.join(out, "summary.json")))
-        d = list(csv.DictReader(open(os.path.join(out, "diagnostics.csv"))))
+        t, s, d = run_timed(cmd, out, log)
         its = [float(x["ppe_iterations"]) for x in d[1:]]
         step = t[("Step", "summary")] / a.steps
         row = {"grid": grid, "cells": nx * ny, "ranks": n, "steps": a.steps, "s_per_step": step,

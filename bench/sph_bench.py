@@ -12,8 +12,8 @@ of methods/sph_paper.opts (-sph_ppe explicit, 50 sweeps to 1e-4) and its fixed d
 bench/results/sph_bench[_TAG].csv and .md with the machine line. The rank list is free, so the same script runs
 on a cluster (set MPIEXEC).
 """
-import argparse, csv, json, os, subprocess, sys
-from benchlib import DCFLOW, ENV, MPIEXEC, add_speedups, machine, parse, read_log_view, write_csv
+import argparse, os
+from benchlib import DCFLOW, MPIEXEC, add_speedups, machine, parse, run_timed, write_csv
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -44,14 +44,7 @@ for dx in a.dx.split(","):
                              "-max_steps", str(a.steps), "-diagnostics_every", "1e-12", "-output_dir", out,
                              "-log_view", f":{log}:ascii_csv"]
             cmd += PPE[ppe] + extra
-            print("bench:", " ".join(cmd), flush=True)
-            p = subprocess.run(cmd, capture_output=True, text=True, env=ENV)
-            if p.returncode not in (0, 3):
-                print(p.stdout[-2000:], p.stderr[-2000:])
-                sys.exit(f"bench: run failed with exit {p.returncode}")
-            t = read_log_view(log)
-            s = json.load(open(os.path.join(out, "summary.json")))
-            d = list(csv.DictReader(open(os.path.join(out, "diagnostics.csv"))))
+            t, s, d = run_timed(cmd, out, log)
             its = [float(x["ppe_iterations"]) for x in d[1:]]
             dts = [float(x["dt"]) for x in d[1:]]  # the last: the adaptive step reached after the start-up
             npart = int(s["particles"]) + int(s["wall_particles"])
