@@ -2,29 +2,41 @@
 """PPE solver sweep on a frozen lock-exchange state: -ppe_ksp_type x -ppe_pc_type (and BoomerAMG variants),
 iterations, set-up and solve time, on 1 and 2 ranks; the best choice named.
 
-  bench/solver_sweep.py [--grid 750x150] [--ranks 1,2] [--t-freeze 4] [--steps 3] [--tag NAME]
+  bench/solver_sweep.py [--method les|sph] [--grid 750x150] [--dx 0.005] [--ranks 1,2] [--t-freeze 4]
+                        [--steps 3] [--tag NAME]
 
 A run to t = --t-freeze writes the state (checkpoint.h5); every solver then restarts from it for --steps steps
-with the preconditioner rebuilt each step (-les_ppe_reuse_pc 0), so each step is one full set-up and solve of the
-same operator. Writes bench/results/solver_sweep[_TAG].{csv,md}.
+with the preconditioner rebuilt each step (LES: -les_ppe_reuse_pc 0; the ISPH assembles a new matrix every
+step anyway), so each step is one full set-up and solve of nearly the same operator. For the ISPH the paper's
+explicit (Jacobi) iteration to the same tolerance is a row too. Writes bench/results/solver_sweep[_TAG].{csv,md}
+(TAG defaults to "sph" for --method sph).
 """
 import argparse, csv, os, shutil, subprocess, sys
 from benchlib import DCFLOW, ENV, MPIEXEC, machine as machine_line
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+ap.add_argument("--method", default="les", choices=["les", "sph"])
 ap.add_argument("--grid", default="750x150")
+ap.add_argument("--dx", default="0.005")
 ap.add_argument("--ranks", default="1,2")
 ap.add_argument("--t-freeze", type=float, default=4.0)
 ap.add_argument("--steps", type=int, default=3)
 ap.add_argument("--tag", default="")
 a = ap.parse_args()
 mpiexec, env = MPIEXEC, ENV
-nx, ny = (int(v) for v in a.grid.split("x"))
-work = os.path.join(root, "bench", "work", f"sweep_{a.grid}")
+size = a.grid if a.method == "les" else f"dx {a.dx} m"
+work = os.path.join(root, "bench", "work", f"sweep_{a.method}_{size.replace(' ', '')}")
 dcflow = DCFLOW
 base = ["-options_file", f"{root}/petsc_options/scenes/lock_exchange.opts", "-options_file",
-        f"{root}/petsc_options/methods/les.opts", "-les_nx", str(nx), "-les_ny", str(ny)]
+        f"{root}/petsc_options/methods/{a.method}.opts"]
+if a.method == "les":
+    base += ["-les_nx", a.grid.split("x")[0], "-les_ny", a.grid.split("x")[1]]
+    per_step = ["-les_ppe_reuse_pc", "0"]
+else:
+    base += ["-sph_dx", a.dx]
+    per_step = []
+tag = a.tag or ("sph" if a.method == "sph" else "")
 machine = machine_line()
 
 freeze = os.path.join(work, "freeze")
@@ -44,6 +56,8 @@ SOLVERS = [
     ("gmres", "hypre", []), ("gmres", "gamg", []), ("gmres", "bjacobi", ["-ppe_sub_pc_type", "ilu"]),
     ("bcgs", "hypre", []), ("bcgs", "gamg", []), ("bcgs", "bjacobi", ["-ppe_sub_pc_type", "ilu"]),
 ]
+if a.method == "sph":  # the paper's iteration to the KSPs' tolerance: the relative residual of eq. 7 at 1e-8
+    SOLVERS.append(("explicit", "jacobi", ["-sph_explicit_rtol", "1e-8", "-sph_explicit_max_it", "100000"]))
 rows = []
 for n in (int(r) for r in a.ranks.split(",")):
     for ksp, pc, extra in SOLVERS:
@@ -51,12 +65,15 @@ for n in (int(r) for r in a.ranks.split(",")):
         os.makedirs(out, exist_ok=True)
         shutil.copy(ckpt, os.path.join(out, "restart.h5"))
         log = out + "_log.csv"
+        solver = (["-sph_ppe", "explicit"] if ksp == "explicit" else
+                  ["-ppe_ksp_type", ksp, "-ppe_pc_type", pc, "-ppe_ksp_max_it", "20000"])
         cmd = mpiexec + ["-n", str(n), dcflow] + base + [
             "-restart", os.path.join(out, "restart.h5"), "-max_steps", str(a.steps), "-output_dir", out,
-            "-les_ppe_reuse_pc", "0", "-diagnostics_every", "1e-12", "-ppe_ksp_type", ksp, "-ppe_pc_type", pc, "-ppe_ksp_max_it", "20000",
-            "-log_view", f":{log}:ascii_csv"] + extra
+            "-diagnostics_every", "1e-12", "-log_view", f":{log}:ascii_csv"] + per_step + solver + extra
         p = subprocess.run(cmd, capture_output=True, text=True, env=env)
         name = f"{ksp} + {pc}" + (" (" + " ".join(x for x in extra if not x.startswith("-")) + ")" if extra else "")
+        if ksp == "explicit":
+            name = "explicit (the paper's Jacobi iteration of eq. 7)"
         if p.returncode not in (0, 3):
             rows.append({"solver": name, "ranks": n, "iterations": "failed", "setup_s": "", "solve_s": "",
                          "total_s": ""})
@@ -74,7 +91,7 @@ for n in (int(r) for r in a.ranks.split(",")):
                      "solve_s": f"{solve:.4f}", "total_s": f"{setup + solve:.4f}"})
         print(f"  {name} on {n}: {its:.1f} its, set-up {setup:.3f} s, solve {solve:.3f} s", flush=True)
 
-name = os.path.join(root, "bench", "results", "solver_sweep" + (("_" + a.tag) if a.tag else ""))
+name = os.path.join(root, "bench", "results", "solver_sweep" + (("_" + tag) if tag else ""))
 with open(name + ".csv", "w") as f:
     f.write(f"# machine: {machine}\n# command: bench/solver_sweep.py {' '.join(sys.argv[1:])}\n")
     w = csv.DictWriter(f, list(rows[0].keys()))
@@ -82,7 +99,7 @@ with open(name + ".csv", "w") as f:
     w.writerows(rows)
 ok = [r for r in rows if r["iterations"] != "failed"]
 with open(name + ".md", "w") as f:
-    f.write(f"Machine: {machine}. Frozen lock exchange at t = {a.t_freeze} s, {a.grid} cells, rtol 1e-8 on the "
+    f.write(f"Machine: {machine}. Frozen lock exchange ({a.method}) at t = {a.t_freeze} s, {size}, rtol 1e-8 on the "
             f"true residual (CG; GMRES and BiCGStab their default norms), preconditioner built every step; per step.\n\n")
     f.write("| solver | ranks | PPE iterations | PC set-up [s] | solve [s] | total [s] |\n|---|---|---|---|---|---|\n")
     for r in rows:

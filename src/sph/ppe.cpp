@@ -138,8 +138,15 @@ PetscErrorCode Ppe::Solve(const Particles &P, const PpeSystem &s, std::vector<do
   }
   KSPConvergedReason reason;
   PetscCall(PetscLogEventBegin(ev_solve_, 0, 0, 0, 0));
-  // A migration changes the local sizes, which a set-up KSP refuses: reset it (type and options stay).
-  if (P.n_own != ksp_rows_) PetscCall(KSPReset(ksp_));
+  // A migration changes the local sizes, which a set-up KSP and its inner solvers (GAMG's smoothers) refuse:
+  // on every rank as soon as on any, a new KSP from the same options (a KSPReset on the ranks whose size
+  // changed left GAMG's levels with the old sizes: "Cannot change local size of Amat after use").
+  PetscInt changed = P.n_own != ksp_rows_ ? 1 : 0, any;
+  PetscCallMPI(MPI_Allreduce(&changed, &any, 1, MPIU_INT, MPI_MAX, P.comm));
+  if (any) {
+    PetscCall(KSPDestroy(&ksp_));
+    PetscCall(PpeKspCreate(P.comm, &ksp_));
+  }
   ksp_rows_ = P.n_own;
   PetscCall(KSPSetOperators(ksp_, A_, A_));
   PetscCall(KSPSolve(ksp_, b_, x_));
