@@ -1,0 +1,85 @@
+#!/usr/bin/python3
+"""A weak-scaling model of both methods from the measured costs (issue 5: stated as a model, not a measurement).
+
+  bench/scaling_model.py [--ranks 1,2,64,1024] [--latency 2e-6] [--p2p 5e-6]
+
+Per step on P ranks, each rank holding the same n cells or particles as the largest case measured here:
+
+  T(P) = t1 n  +  O2  +  [R alpha ceil(log2 P)  +  K L(P) 2 beta]  -  [the same at P = 2]
+
+  t1 n    the single-rank time per step of that case (bench/results/les_bench.csv, sph_bench.csv)
+  O2      the measured extra time of the 2-rank run over half the 1-rank one (halo exchange, the partition's
+          imbalance, and on this VM the two cores' shared memory bandwidth), kept per rank: in weak scaling every
+          rank keeps the same neighbours and halo
+  R       global reductions per step: 3 per Krylov iteration (two dot products and the norm; 1 per sweep of the
+          explicit PPE) and 10 for the
+          rest of the step (time-step limits, checks, diagnostics); alpha the latency of one stage of an
+          allreduce tree (--latency)
+  K L(P)  the AMG V-cycles: K iterations, L(P) = log2(N(P))/2 levels for N(P) = P n unknowns, a neighbour
+          exchange down and up on each level at latency beta (--p2p), one per sweep for the explicit PPE; the
+          coarse levels' own work is neglected. O2 already holds the 2-rank share of the last two terms.
+
+The measured t1, O2 and K are in the table; alpha and beta are assumptions (typical InfiniBand figures), so the
+64- and 1024-rank efficiencies are predictions. Writes bench/results/scaling_model.{csv,md}.
+"""
+import argparse, csv, math, os
+from benchlib import machine, write_csv
+
+root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+ap.add_argument("--ranks", default="1,2,64,1024")
+ap.add_argument("--latency", type=float, default=2e-6)
+ap.add_argument("--p2p", type=float, default=5e-6)
+a = ap.parse_args()
+
+
+def read(name):
+    return list(csv.DictReader(l for l in open(os.path.join(root, "bench", "results", name)) if not l.startswith("#")))
+
+
+cases = []
+les = read("les_bench.csv")
+big = max(int(r["cells"]) for r in les)
+r1 = next(r for r in les if int(r["cells"]) == big and r["ranks"] == "1")
+r2 = next(r for r in les if int(r["cells"]) == big and r["ranks"] == "2")
+cases.append(("VOF-LES", f"{r1['grid']} cells", big, float(r1["s_per_step"]), float(r2["s_per_step"]),
+              float(r2["ppe_its_mean"]), True))
+sph = read("sph_bench.csv")
+for ppe in ("assembled", "explicit"):
+    rows = [r for r in sph if r["ppe"] == ppe]
+    big = max(int(r["particles"]) for r in rows)
+    r1 = next(r for r in rows if int(r["particles"]) == big and r["ranks"] == "1")
+    r2 = next(r for r in rows if int(r["particles"]) == big and r["ranks"] == "2")
+    cases.append((f"ISPH {ppe} PPE", f"{big} particles", big, float(r1["s_per_step"]), float(r2["s_per_step"]),
+                  float(r2["ppe_its_mean"]), ppe == "assembled"))
+
+out = []
+for method, size, n, t1, t2, its, amg in cases:
+    o2 = max(0.0, t2 - t1 / 2)  # T2 = t1 / 2 + O2: what 2 ranks cost beyond perfect halving
+    def red(P):  # a Krylov iteration has 3 reductions, a Jacobi sweep 1 (its residual norm)
+        return ((3 if amg else 1) * its + 10) * a.latency * math.ceil(math.log2(P)) if P > 1 else 0.0
+
+    def exch(P):  # AMG: down and up every level; Jacobi: one exchange per sweep
+        return (its * math.log2(P * n) / 2 * 2 if amg else its) * a.p2p if P > 1 else 0.0
+
+    for P in (int(p) for p in a.ranks.split(",")):
+        # O2 holds what 2 ranks cost (their reductions and exchanges included); the model adds what more ranks add.
+        extra_red, extra_exch = (red(P) - red(2), exch(P) - exch(2)) if P > 1 else (0.0, 0.0)
+        T = t1 + (o2 if P > 1 else 0.0) + extra_red + extra_exch
+        out.append({"method": method, "per_rank": size, "ranks": P, "t1_s": t1, "o2_s": o2 if P > 1 else 0.0,
+                    "reductions_s": extra_red, "exchanges_s": extra_exch, "step_s": T, "efficiency": t1 / T,
+                    "measured": "measured" if P == 1 else ("from the 2-rank run" if P == 2 else "model")})
+
+name = os.path.join(root, "bench", "results", "scaling_model")
+write_csv(name + ".csv", out, [f"machine (t1, O2): {machine()}",
+                               f"model: bench/scaling_model.py --latency {a.latency} --p2p {a.p2p}"])
+with open(name + ".md", "w") as f:
+    f.write(f"Weak scaling, each rank keeping the largest case measured here (t1, O2, iterations measured on "
+            f"{machine()}; latencies assumed: allreduce stage {a.latency:g} s, neighbour exchange {a.p2p:g} s).\n\n")
+    f.write("| method | per rank | ranks | step [ms] | of which: overhead O2 | more reductions | more exchanges "
+            "| efficiency | |\n|---|---|---|---|---|---|---|---|---|\n")
+    for r in out:
+        f.write(f"| {r['method']} | {r['per_rank']} | {r['ranks']} | {1e3 * r['step_s']:.1f} | {1e3 * r['o2_s']:.1f} | "
+                f"{1e3 * r['reductions_s']:.2f} | {1e3 * r['exchanges_s']:.2f} | {100 * r['efficiency']:.0f} % | "
+                f"{r['measured']} |\n")
+print(f"scaling: wrote {name}.csv and {name}.md")
