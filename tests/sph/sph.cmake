@@ -38,10 +38,11 @@ dcflow_test(validation_dam_break_sph "validation;mpi2" ${DCFLOW_PYTHON}
 dcflow_test(mpi2_sph_ranks mpi2 ${DCTEST} ranks --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" --rtol 1e-6
             --out ${CMAKE_CURRENT_BINARY_DIR}/sph_ranks -- ${SPH_DAM} -sph_dx 0.004 -t_end 0.04)
 # Any ppe_ solver survives the re-partitions: GAMG on 2 ranks through 18 migrations that change the local sizes
-# (before the fix the second migration ended the run: "Cannot change local size of Amat after use").
+# (before the fix the second migration ended the run: "Cannot change local size of Amat after use"), and with a
+# hierarchy of the real matrices: 13 CG iterations at most (41, mean 27, when it kept the set-up placeholder's).
 dcflow_test(mpi2_sph_ppe_gamg mpi2 ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 2
             --out ${CMAKE_CURRENT_BINARY_DIR}/sph_gamg --expect sph_migrations=5,1000
-            --expect diag.ppe_iterations.max=1,499 -- ${SPH_DAM} -sph_dx 0.004 -t_end 0.05 -ppe_pc_type gamg)
+            --expect diag.ppe_iterations.max=1,20 -- ${SPH_DAM} -sph_dx 0.004 -t_end 0.05 -ppe_pc_type gamg)
 # The solver recipe the ISPH sweep found fastest (solvers/ppe_bjacobi_icc.opts) runs and converges every step.
 dcflow_test(mpi2_sph_ppe_icc mpi2 ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 2
             --out ${CMAKE_CURRENT_BINARY_DIR}/sph_icc --expect diag.ppe_iterations.max=1,499 -- ${SPH_LOCK}
