@@ -33,6 +33,24 @@ def ok(n=1):
     sys.exit(0)
 
 
+def check_parser(doc):
+    """The arguments every check script starts with: DCFLOW "MPIEXEC" OUTDIR -n N; add its own, then
+    check_args()."""
+    ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("dcflow")
+    ap.add_argument("mpiexec")
+    ap.add_argument("out")
+    ap.add_argument("-n", type=int, default=1)
+    return ap
+
+
+def check_args(ap):
+    """The script's arguments, and the dcflow options after '--'."""
+    argv = sys.argv[1:]
+    k = argv.index("--")
+    return ap.parse_args(argv[:k]), argv[k + 1:]
+
+
 def read_diag(d):
     with open(os.path.join(d, "diagnostics.csv")) as f:
         rows = list(csv.DictReader(f))

@@ -8,21 +8,15 @@ from the same initial particles, then compares the pressures of the fluid and fi
 particle id: max |p_assembled - p_explicit| / max |p| must be below --rtol (the explicit tolerance, amplified by
 the conditioning of the SPH Laplacian). Fails too if the two are identical by construction (no sweeps done).
 """
-import argparse, os, sys
+import os, sys
 import h5py, numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
-from dctest import fail, ok, read_diag, run  # noqa: E402  (the harness's launcher and verdict lines)
+from dctest import check_args, check_parser, fail, ok, read_diag, run  # noqa: E402  (the harness's launcher)
 
-ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-ap.add_argument("dcflow")
-ap.add_argument("mpiexec")
-ap.add_argument("out")
-ap.add_argument("-n", type=int, default=1)
+ap = check_parser(__doc__)
 ap.add_argument("--rtol", type=float, default=1e-6)
-argv = sys.argv[1:]
-opts = argv[argv.index("--") + 1:]
-a = ap.parse_args(argv[:argv.index("--")])
+a, opts = check_args(ap)
 
 
 def solve(tag, extra):

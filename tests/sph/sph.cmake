@@ -16,6 +16,13 @@ dcflow_test(verification_sph_ppe "verification;mpi2" ${DCFLOW_PYTHON} ${CMAKE_CU
             ${DCFLOW} "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/sph_ppe -n 2 --rtol 1e-6 -- -method sph
             -scene tank -domain_lx 0.1 -domain_ly 0.1 -dense_region 0,0,0.1,0.08 -ambient_rho 0 -dense_rho 1000
             -gravity 9.81 -effects gravity,interface -sph_dx 0.005 -t_end 1)
+# The pressure level of a hydrostatic tank (scenes/hydrostatic_tank.opts, dx = 5 mm): the time-mean bed pressure
+# over t in [0.2, 1] s against rho g (H - dx/2), in [0.95, 1.30]. Measured here 1.17 (the tank is not at rest
+# yet: issue 4); with the Colagrossi gradient halved 1.94, which no front-based test notices.
+dcflow_test(verification_sph_tank_pressure "verification;mpi2" ${DCFLOW_PYTHON}
+            ${CMAKE_CURRENT_SOURCE_DIR}/sph/check_tank.py ${DCFLOW} "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/sph_tank
+            -n 2 --depth 0.2 --dx 0.005 --band 0.95,1.30 -- -options_file ${OPTS}/scenes/hydrostatic_tank.opts
+            -options_file ${OPTS}/methods/sph.opts -sph_dx 0.005 -output_every 0.05)
 # Neighbour lists rebuilt every 20 steps with a skin never miss a pair inside the support (brute force each step).
 dcflow_test(verification_sph_neighbours "verification;mpi2" ${DCTEST} run --dcflow ${DCFLOW}
             --mpiexec "${MPIRUN_STR}" -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/sph_nbr

@@ -1,0 +1,53 @@
+#!/usr/bin/python3
+"""The pressure level of an ISPH hydrostatic tank: the bed pressure against rho g (H - dx/2).
+
+  check_tank.py DCFLOW "MPIEXEC" OUTDIR -n N --depth H --dx DX --band LO,HI -- OPTIONS...
+
+Runs the tank with snapshots, and over the snapshots from t >= --from (the start-up transient excluded) takes the
+mean pressure of the lowest row of fluid particles. The reference is hydrostatic, rho g (H - dx/2 - y): the free
+surface particles, held at p = 0, sit half a spacing below the water line H. The ratio must lie in --band. Prints
+the ratio per snapshot.
+
+The bar is a regression guard on the pressure level, not the issue's 1 % (issue 4 is open on it). The tank is not
+at rest yet, and its time-mean bed pressure runs 15-20 % high. A pressure gradient with the wrong scale fails
+here, and the front-based dam-break and lock-exchange tests do not see it: halving the Colagrossi gradient roughly
+doubles the pressure the projection needs.
+"""
+import glob, os, sys
+import h5py, numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from dctest import check_args, check_parser, fail, ok, run  # noqa: E402  (the harness's launcher)
+
+ap = check_parser(__doc__)
+ap.add_argument("--depth", type=float, required=True)
+ap.add_argument("--dx", type=float, required=True)  # the particle spacing, -sph_dx
+ap.add_argument("--rho", type=float, default=1000.0)
+ap.add_argument("--gravity", type=float, default=9.81)
+ap.add_argument("--from", dest="t_from", type=float, default=0.2)
+ap.add_argument("--band", default="0.95,1.30")
+a, opts = check_args(ap)
+lo, hi = (float(x) for x in a.band.split(","))
+
+run(a.dcflow, a.mpiexec, a.n, a.out, opts)
+ratios = []
+for fn in sorted(glob.glob(os.path.join(a.out, "snap_*.h5"))):
+    with h5py.File(fn, "r") as f:
+        t = float(f.attrs["time"])
+        g = f["particles"]
+        y, p, kind = (np.asarray(g[k]).ravel() for k in ("y", "p", "kind"))
+    fluid = kind == 0
+    dx = a.dx
+    low = fluid & (y < 0.5 * dx + 0.5 * dx)  # the lowest row, its particles at y = dx/2 initially
+    ref = a.rho * a.gravity * np.mean(a.depth - 0.5 * dx - y[low])
+    r = float(np.mean(p[low]) / ref)
+    print(f"t = {t:.3f} s: bed pressure {np.mean(p[low]):.1f} Pa, hydrostatic {ref:.1f} Pa, ratio {r:.4f}")
+    if t >= a.t_from:
+        ratios.append(r)
+if not ratios:
+    fail(f"no snapshot at t >= {a.t_from}")
+mean = float(np.mean(ratios))
+print(f"time-mean ratio over {len(ratios)} snapshots from t = {a.t_from} s: {mean:.4f} (band [{lo}, {hi}])")
+if not (lo <= mean <= hi):
+    fail(f"bed pressure / rho g (H - dx/2) = {mean:.4f} outside [{lo}, {hi}]")
+ok()
