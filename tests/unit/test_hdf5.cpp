@@ -27,7 +27,9 @@ int main(int argc, char **argv) {
   for (PetscInt j = ys; j < ys + ym; ++j)
     for (PetscInt i = xs; i < xs + xm; ++i) x[j][i] = 1000 * j + i + 0.25;
   PetscCall(DMDAVecRestoreArray(da, a, &x));
-  char dir[] = "hdf5_roundtrip";
+  // Its own folder per run (-out; ctest runs the 1- and 2-rank variants side by side).
+  char dir[PETSC_MAX_PATH_LEN] = "hdf5_roundtrip";
+  PetscCall(PetscOptionsGetString(NULL, NULL, "-out", dir, sizeof dir, NULL));
   PetscCall(MakeDir(PETSC_COMM_WORLD, dir));
   const std::string file = std::string(dir) + "/f.h5";
   PetscCall(OpenHdf5(PETSC_COMM_WORLD, file + ".tmp", FILE_MODE_WRITE, &h5));
