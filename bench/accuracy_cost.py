@@ -13,7 +13,7 @@ paper's Fig. 2). ISPH runs use methods/sph.opts (assembled PPE, adaptive dt). Wr
 bench/results/accuracy_cost[_TAG].{csv,md,png}.
 """
 import argparse, csv, json, os, shutil, subprocess, sys
-from benchlib import DCFLOW, ENV, MPIEXEC, interp, machine as machine_line, write_csv
+from benchlib import DCFLOW, ENV, MPIEXEC, interp, machine as machine_line, results_path, write_csv
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -90,7 +90,7 @@ for method, g, opts in dams:
                  "fr": float("nan"), "fr_error": float("nan")})
     print(f"  dam {method} {g}: {rows[-1]['core_s']:.1f} core-s, error {rows[-1]['error']:.4f}", flush=True)
 
-name = os.path.join(root, "bench", "results", "accuracy_cost" + (("_" + a.tag) if a.tag else ""))
+name = results_path("accuracy_cost", a.tag)
 write_csv(name + ".csv", rows, [f"machine: {machine}; {a.ranks} ranks",
                                  f"command: bench/accuracy_cost.py {' '.join(sys.argv[1:])}"], digits=5)
 with open(name + ".md", "w") as f:

@@ -75,3 +75,13 @@ def run_timed(cmd, out, log):
         sys.exit(f"bench: run failed with exit {p.returncode}")
     s = json.load(open(os.path.join(out, "summary.json")))
     return read_log_view(log), s, list(csv.DictReader(open(os.path.join(out, "diagnostics.csv"))))
+
+
+def event_fractions(t, events, stage="Step"):
+    """Each event's share of a stage's time, from read_log_view's table: {"frac_" + event: share}."""
+    return {"frac_" + e: t.get((stage, e), 0.0) / t[(stage, "summary")] for e in events}
+
+
+def results_path(name, tag=""):
+    """bench/results/NAME[_TAG], without the extension."""
+    return os.path.join(ROOT, "bench", "results", name + (("_" + tag) if tag else ""))

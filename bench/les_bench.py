@@ -9,7 +9,7 @@ after --warmup steps ... (the first steps include the solver set-up); writes ben
 .md with the machine line. The rank list is free, so the same script runs on a cluster (set MPIEXEC).
 """
 import argparse, os
-from benchlib import DCFLOW, MPIEXEC, add_speedups, machine, parse, run_timed, write_csv
+from benchlib import DCFLOW, MPIEXEC, add_speedups, event_fractions, machine, parse, results_path, run_timed, write_csv
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -44,15 +44,14 @@ for grid in a.grids.split(","):
                "us_per_cell_step": 1e6 * step / (nx * ny), "core_us_per_cell_step": 1e6 * step * n / (nx * ny),
                "ppe_its_mean": sum(its) / len(its), "ppe_its_max": max(its),
                "setup_s": t[("Setup", "summary")], "mem_bytes_per_cell": s.get("memory_max_bytes", 0) / (nx * ny)}
-        for part in PARTS + ["PCSetUp", "KSPSolve"]:
-            row["frac_" + part] = t.get(("Step", part), 0.0) / t[("Step", "summary")]
+        row.update(event_fractions(t, PARTS + ["PCSetUp", "KSPSolve"]))
         rows.append(row)
         print(f"  {grid} on {n}: {step * 1e3:.2f} ms/step, {row['us_per_cell_step']:.3f} us/cell-step, PPE "
               f"{row['ppe_its_mean']:.1f} its, {row['mem_bytes_per_cell']:.0f} B/cell", flush=True)
 
 add_speedups(rows, lambda r: r["grid"])
 
-name = os.path.join(root, "bench", "results", "les_bench" + (("_" + a.tag) if a.tag else ""))
+name = results_path("les_bench", a.tag)
 write_csv(name + ".csv", rows, [f"machine: {machine()}; PETSc {s.get('petsc_version', '?').strip()}",
                                  f"command: bench/les_bench.py {' '.join(argv)}"])
 with open(name + ".md", "w") as f:

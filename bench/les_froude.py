@@ -9,7 +9,7 @@ run a few percent to ~15 % slower), the wall time, and the front history against
 Writes bench/results/les_froude[_TAG].csv, .md and .png (front x/H against t/t0 for every run).
 """
 import argparse, csv, json, os, subprocess, sys
-from benchlib import DCFLOW, ENV, MPIEXEC, machine as machine_line, parse
+from benchlib import DCFLOW, ENV, MPIEXEC, machine as machine_line, parse, results_path, write_csv
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -61,7 +61,7 @@ def err_vs(ref, r):
     return sum(e) / len(e) if e else float("nan")
 
 
-name = os.path.join(root, "bench", "results", "les_froude" + (("_" + a.tag) if a.tag else ""))
+name = results_path("les_froude", a.tag)
 for scene in a.scenes.split(","):
     rs = [r for r in runs if r["scene"] == scene]
     finest = max(rs, key=lambda r: r["cells"])
@@ -69,12 +69,8 @@ for scene in a.scenes.split(","):
         r["front_err_vs_finest"] = err_vs(finest, r)
 keys = ["scene", "grid", "cells", "ranks", "steps", "wall_s", "core_s", "front_fr", "nose_fr", "front_x_over_H",
         "front_err_vs_finest", "mass_change"]
-with open(name + ".csv", "w") as f:
-    f.write(f"# machine: {machine}\n# command: bench/les_froude.py {' '.join(argv)}\n")
-    w = csv.writer(f)
-    w.writerow(keys)
-    for r in runs:
-        w.writerow([f"{r[k]:.5g}" if isinstance(r[k], float) else r[k] for k in keys])
+write_csv(name + ".csv", [{k: r[k] for k in keys} for r in runs],
+          [f"machine: {machine}", f"command: bench/les_froude.py {' '.join(argv)}"], digits=5)
 with open(name + ".md", "w") as f:
     f.write(f"Machine: {machine}; lock exchange to t = {a.t_end} s on {a.ranks} ranks, methods/les.opts\n\n")
     f.write("| scene | grid | Fr (bottom row) | Fr (nose) | x/H at end | front error vs finest | wall [s] | steps "

@@ -22,10 +22,9 @@ Per step on P ranks, each rank holding the same n cells or particles as the larg
 The measured t1, O2 and K are in the table; alpha and beta are assumptions (typical InfiniBand figures), so the
 64- and 1024-rank efficiencies are predictions. Writes bench/results/scaling_model.{csv,md}.
 """
-import argparse, csv, math, os
-from benchlib import machine, write_csv
+import argparse, csv, math
+from benchlib import machine, results_path, write_csv
 
-root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
 ap.add_argument("--ranks", default="1,2,64,1024")
 ap.add_argument("--latency", type=float, default=2e-6)
@@ -34,17 +33,17 @@ a = ap.parse_args()
 
 
 def read(name):
-    return list(csv.DictReader(l for l in open(os.path.join(root, "bench", "results", name)) if not l.startswith("#")))
+    return list(csv.DictReader(l for l in open(results_path(name) + ".csv") if not l.startswith("#")))
 
 
 cases = []
-les = read("les_bench.csv")
+les = read("les_bench")
 big = max(int(r["cells"]) for r in les)
 r1 = next(r for r in les if int(r["cells"]) == big and r["ranks"] == "1")
 r2 = next(r for r in les if int(r["cells"]) == big and r["ranks"] == "2")
 cases.append(("VOF-LES", f"{r1['grid']} cells", big, float(r1["s_per_step"]), float(r2["s_per_step"]),
               float(r2["ppe_its_mean"]), True))
-sph = read("sph_bench.csv")
+sph = read("sph_bench")
 for ppe in ("assembled", "explicit"):
     rows = [r for r in sph if r["ppe"] == ppe]
     big = max(int(r["particles"]) for r in rows)
@@ -70,7 +69,7 @@ for method, size, n, t1, t2, its, amg in cases:
                     "reductions_s": extra_red, "exchanges_s": extra_exch, "step_s": T, "efficiency": t1 / T,
                     "measured": "measured" if P == 1 else ("from the 2-rank run" if P == 2 else "model")})
 
-name = os.path.join(root, "bench", "results", "scaling_model")
+name = results_path("scaling_model")
 write_csv(name + ".csv", out, [f"machine (t1, O2): {machine()}",
                                f"model: bench/scaling_model.py --latency {a.latency} --p2p {a.p2p}"])
 with open(name + ".md", "w") as f:

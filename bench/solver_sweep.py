@@ -12,7 +12,7 @@ explicit (Jacobi) iteration to the same tolerance is a row too. Writes bench/res
 (TAG defaults to "sph" for --method sph).
 """
 import argparse, csv, os, shutil, subprocess, sys
-from benchlib import DCFLOW, ENV, MPIEXEC, machine as machine_line
+from benchlib import DCFLOW, ENV, MPIEXEC, machine as machine_line, read_log_view, results_path, write_csv
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -79,10 +79,7 @@ for n in (int(r) for r in a.ranks.split(",")):
                          "total_s": ""})
             print(f"  {name} on {n}: failed ({p.stderr.strip().splitlines()[-1] if p.stderr.strip() else p.returncode})")
             continue
-        t = {}
-        for r in csv.reader(open(log)):
-            if len(r) > 4 and r[0] == "Step":
-                t[r[1]] = max(t.get(r[1], 0.0), float(r[4]))
+        t = {e: v for (stage, e), v in read_log_view(log).items() if stage == "Step"}
         d = list(csv.DictReader(open(os.path.join(out, "diagnostics.csv"))))[-a.steps:]
         its = sum(float(x["ppe_iterations"]) for x in d) / len(d)
         # dcflow's PPESolve event holds the whole solve; PETSc logs PCSetUp before its KSPSolve event begins.
@@ -91,12 +88,8 @@ for n in (int(r) for r in a.ranks.split(",")):
                      "solve_s": f"{solve:.4f}", "total_s": f"{setup + solve:.4f}"})
         print(f"  {name} on {n}: {its:.1f} its, set-up {setup:.3f} s, solve {solve:.3f} s", flush=True)
 
-name = os.path.join(root, "bench", "results", "solver_sweep" + (("_" + tag) if tag else ""))
-with open(name + ".csv", "w") as f:
-    f.write(f"# machine: {machine}\n# command: bench/solver_sweep.py {' '.join(sys.argv[1:])}\n")
-    w = csv.DictWriter(f, list(rows[0].keys()))
-    w.writeheader()
-    w.writerows(rows)
+name = results_path("solver_sweep", tag)
+write_csv(name + ".csv", rows, [f"machine: {machine}", f"command: bench/solver_sweep.py {' '.join(sys.argv[1:])}"])
 ok = [r for r in rows if r["iterations"] != "failed"]
 with open(name + ".md", "w") as f:
     f.write(f"Machine: {machine}. Frozen lock exchange ({a.method}) at t = {a.t_freeze} s, {size}, rtol 1e-8 on the "

@@ -13,7 +13,8 @@ bench/results/sph_bench[_TAG].csv and .md with the machine line. The rank list i
 on a cluster (set MPIEXEC).
 """
 import argparse, os
-from benchlib import DCFLOW, MPIEXEC, add_speedups, machine, parse, run_timed, write_csv
+from benchlib import (DCFLOW, MPIEXEC, add_speedups, event_fractions, machine, parse, results_path, run_timed,
+                      write_csv)
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -59,8 +60,7 @@ for dx in a.dx.split(","):
             # wave speed sqrt(g'H) at Courant 0.2), which holds through the slumping phase; for the explicit PPE
             # the paper's fixed 2e-5 s.
             row["s_per_sim_s"] = step / row["dt_last"]
-            for part in PARTS + ["PCSetUp", "KSPSolve"]:
-                row["frac_" + part] = t.get(("Step", part), 0.0) / t[("Step", "summary")]
+            row.update(event_fractions(t, PARTS + ["PCSetUp", "KSPSolve"]))
             row["frac_rest"] = 1 - sum(row["frac_" + q] for q in PARTS)
             rows.append(row)
             print(f"  dx {dx} ({npart} particles) {ppe} on {n}: {step * 1e3:.2f} ms/step, "
@@ -69,7 +69,7 @@ for dx in a.dx.split(","):
 
 add_speedups(rows, lambda r: (r["dx"], r["ppe"]))
 
-name = os.path.join(root, "bench", "results", "sph_bench" + (("_" + a.tag) if a.tag else ""))
+name = results_path("sph_bench", a.tag)
 write_csv(name + ".csv", rows, [f"machine: {machine()}; PETSc {s.get('petsc_version', '?').strip()}",
                                  f"command: bench/sph_bench.py {' '.join(argv)}"])
 with open(name + ".md", "w") as f:
