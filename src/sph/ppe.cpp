@@ -101,8 +101,17 @@ PetscErrorCode Ppe::Assemble(const Particles &P, const PpeSystem &s) {
   PetscCall(MatAssemblyBegin(A_, MAT_FINAL_ASSEMBLY));
   PetscCall(MatAssemblyEnd(A_, MAT_FINAL_ASSEMBLY));
   if (s.singular) {
+    // The constants on the unknowns (the wall particles out of reach keep their identity rows).
     MatNullSpace ns;
-    PetscCall(MatNullSpaceCreate(P.comm, PETSC_TRUE, 0, NULL, &ns));
+    Vec z;
+    PetscCall(MatCreateVecs(A_, &z, NULL));
+    PetscScalar *zz;
+    PetscCall(VecGetArray(z, &zz));
+    for (PetscInt a = 0; a < n; ++a) zz[a] = s.dirichlet[a] == RowSolved ? 1.0 : 0.0;
+    PetscCall(VecRestoreArray(z, &zz));
+    PetscCall(VecNormalize(z, NULL));
+    PetscCall(MatNullSpaceCreate(P.comm, PETSC_FALSE, 1, &z, &ns));
+    PetscCall(VecDestroy(&z));
     PetscCall(MatSetNullSpace(A_, ns));
     PetscCall(MatNullSpaceDestroy(&ns));
   }
@@ -187,10 +196,12 @@ PetscErrorCode Ppe::SolveExplicit(const Particles &P, const PpeSystem &s, std::v
   // A consistent right-hand side for a closed box (the constants are the null space).
   std::vector<double> rhs(s.rhs.begin(), s.rhs.begin() + n);
   if (s.singular) {
-    double loc[2] = {0, (double)n}, sum[2];
-    for (PetscInt a = 0; a < n; ++a) loc[0] += rhs[a];
+    double loc[2] = {0, 0}, sum[2];
+    for (PetscInt a = 0; a < n; ++a)
+      if (s.dirichlet[a] == RowSolved) loc[0] += rhs[a], loc[1] += 1;
     PetscCallMPI(MPI_Allreduce(loc, sum, 2, MPI_DOUBLE, MPI_SUM, P.comm));
-    for (auto &r : rhs) r -= sum[0] / sum[1];
+    for (PetscInt a = 0; a < n; ++a)
+      if (s.dirichlet[a] == RowSolved) rhs[a] -= sum[0] / sum[1];
   }
   double bl = 0, bn;
   for (PetscInt a = 0; a < n; ++a) bl += rhs[a] * rhs[a];

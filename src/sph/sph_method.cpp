@@ -34,6 +34,7 @@ using namespace sph;
 const char *const kernel_names[] = {"cubic", "wendland"};
 const char *const grad_names[] = {"difference", "colagrossi", "symmetric"}; // -sph_pressure_gradient
 const char *const buoyancy_names[] = {"reduced", "full"};
+const char *const wall_names[] = {"neumann", "dummy"}; // -sph_wall_pressure (index 0 = neumann)
 
 class SphMethod : public Method {
 public:
@@ -53,9 +54,9 @@ private:
   // Options.
   PetscReal dx_ = 0.005, hfac_ = 1.3, cfl_ = 0.2, cfl_max_ = 1.0, growth_ = 1.2, skin_ = 1.0,
             fs_thresh_ = 1.5;
-  PetscReal shift_ = 2.0;
-  PetscInt kernel_ = 0, grad_ = 1, buoyancy_ = 0, search_every_ = 20, layers_ = 3;
-  PetscBool check_nbrs_ = PETSC_FALSE, correct_ = PETSC_TRUE;
+  PetscReal shift_ = 2.0, lapcorr_limit_ = 0.5;
+  PetscInt kernel_ = 0, grad_ = 1, buoyancy_ = 0, search_every_ = 20, layers_ = 3, wallp_ = 1;
+  PetscBool check_nbrs_ = PETSC_FALSE, correct_ = PETSC_TRUE, lapcorr_ = PETSC_FALSE;
   // Set-up.
   const Scene *scene_ = nullptr;
   std::vector<std::string> effects_;
@@ -88,13 +89,29 @@ private:
   PetscErrorCode MaxDisplacement(const std::vector<double> &x, const std::vector<double> &y, double *d);
   PetscErrorCode CheckNeighbours();
   double Hydrostatic(double x, double y) const;
+  // -sph_wall_pressure neumann: the pressure of wall particle b as fluid particle a sees it, minus p_a. The
+  // projection's Neumann condition dp/dn = rho u~.n / dt (n into the wall; the corrected velocity then has no
+  // normal component there) across the normal distance s from a to b: rho0_a s (u~_a . n) / dt. At rest
+  // u~ = g dt and this is the hydrostatic rho g s.
+  double WallJump(PetscInt a, PetscInt b, double dt) const {
+    const PetscInt k = P_.kind[b];
+    const double nx = k == WallLeft ? -1 : (k == WallRight ? 1 : 0),
+                 ny = k == WallBottom ? -1 : (k == WallTop ? 1 : 0);
+    const double dxw = xs_[b] - xs_[a], dyw = ys_[b] - ys_[a], s = dxw * nx + dyw * ny;
+    // Along the wall the pressure varies as the body force says (hydrostatic along a side wall).
+    const double fy = gravity_ ? GravityAcceleration(ctx_, a) : 0.0, ty = dyw - s * ny;
+    return ctx_.rho0[a] * (s * (us_[a] * nx + vs_[a] * ny) / dt + ty * fy);
+  }
+  // A closed box under Neumann walls (no Dirichlet row): the mean fluid pressure, kept at its start value.
+  double p_level_ = 0;
   PetscErrorCode WriteFields(PetscViewer h5, const char *group, bool checkpoint);
 };
 
 PetscErrorCode SphMethod::SetFromOptions() {
   PetscFunctionBeginUser;
-  for (const char *o : {"-sph_dx", "-sph_h_factor", "-sph_shift", "-sph_cfl", "-sph_cfl_max",
-                        "-sph_dt_growth", "-sph_skin", "-sph_free_surface"})
+  for (const char *o :
+       {"-sph_dx", "-sph_h_factor", "-sph_shift", "-sph_cfl", "-sph_cfl_max", "-sph_dt_growth", "-sph_skin",
+        "-sph_free_surface", "-sph_laplacian_correction_limit"})
     PetscCall(OptionCheckReal(o));
   for (const char *o : {"-sph_search_every", "-sph_wall_layers"}) PetscCall(OptionCheckInt(o));
   PetscOptionsBegin(PETSC_COMM_WORLD, NULL, "ISPH method (-method sph; petsc_options/methods/sph*.opts)",
@@ -113,6 +130,23 @@ PetscErrorCode SphMethod::SetFromOptions() {
   PetscCall(PetscOptionsBool("-sph_gradient_correction",
                              "Correct the kernel gradient of the difference form (Bonet & Lok 1999)", "",
                              correct_, &correct_, NULL));
+  PetscCall(PetscOptionsEList(
+      "-sph_wall_pressure",
+      "Wall pressure: dummy (Shao & Lo 2003: the first wall layer solves the PPE, the outer layers continue "
+      "it hydrostatically; default), neumann (each wall neighbour of a fluid particle carries that "
+      "particle's pressure continued by the projection's Neumann condition dp/dn = rho u~.n / dt across the "
+      "wall and by the body force along it: a hydrostatic tank is then a discrete rest state)",
+      "", wall_names, 2, wall_names[wallp_], &wallp_, NULL));
+  PetscCall(
+      PetscOptionsBool("-sph_laplacian_correction",
+                       "Correct the PPE's Laplacian (eq. 7) to be exact for a linear pressure where the "
+                       "support is cut (free surface); the matrix is then nonsymmetric near the surface "
+                       "(CG still converged there in 3 iterations; -ppe_ksp_type gmres is the safe choice)",
+                       "", lapcorr_, &lapcorr_, NULL));
+  PetscCall(
+      PetscOptionsReal("-sph_laplacian_correction_limit",
+                       "Largest change of a row's couplings (relative to their sum) the correction may make",
+                       "", lapcorr_limit_, &lapcorr_limit_, NULL));
   PetscCall(PetscOptionsEList("-sph_buoyancy",
                               "Gravity: reduced (the ambient's hydrostatic pressure removed from the PPE; "
                               "default), full (the paper's: g on every particle)",
@@ -156,6 +190,8 @@ PetscErrorCode SphMethod::SetFromOptions() {
   DcCheckInput(fs_thresh_ > 0 && fs_thresh_ < 2, "option -sph_free_surface: %.6g must be in (0, 2)",
                (double)fs_thresh_);
   PetscCall(OptionRequireNonNegative("-sph_shift", shift_));
+  DcCheckInput(lapcorr_limit_ >= 0 && lapcorr_limit_ <= 1,
+               "option -sph_laplacian_correction_limit: %.6g must be in [0, 1]", (double)lapcorr_limit_);
   DcCheckInput(layers_ >= 1 && layers_ <= 6, "option -sph_wall_layers: %d must be in [1, 6]", (int)layers_);
   PetscCall(ppe_.SetFromOptions());
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -283,7 +319,13 @@ PetscErrorCode SphMethod::SetUp(const Scene &scene) {
   DcCheckInput(n_fluid_ > 0, "options -dense_region / -sph_dx %.6g: no fluid particle in the box",
                (double)dx_);
   // The hydrostatic pressure as the first guess of the pressure solve (the explicit iteration needs it).
-  for (PetscInt a = 0; a < P_.n_own; ++a) P_.p[a] = Hydrostatic(P_.x[a], P_.y[a]);
+  double lvl[2] = {0, 0}, glvl[2];
+  for (PetscInt a = 0; a < P_.n_own; ++a) {
+    P_.p[a] = Hydrostatic(P_.x[a], P_.y[a]);
+    if (P_.kind[a] == FluidParticle) lvl[0] += P_.p[a], lvl[1] += 1;
+  }
+  PetscCallMPI(MPI_Allreduce(lvl, glvl, 2, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD));
+  p_level_ = glvl[0] / std::max(1.0, glvl[1]);
   bool ok;
   std::string what;
   PetscCall(Rebuild(&ok, &what));
@@ -488,7 +530,9 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
       double gx = 0, gy = 0;
       if (r2 < support * support) K.Grad(xab, yab, &gx, &gy);
       pairGx_[k] = gx, pairGy_[k] = gy, pairF_[k] = (xab * gx + yab * gy) / (r2 + ctx_.eta2);
-      div += V * ((us_[a] - us_[b]) * gx + (vs_[a] - vs_[b]) * gy);
+      // Under -sph_wall_pressure neumann the walls enter through the Neumann condition of step 3 instead.
+      if (wallp_ == 1 || P_.kind[b] == FluidParticle)
+        div += V * ((us_[a] - us_[b]) * gx + (vs_[a] - vs_[b]) * gy);
       if (!free_surface_ || !fluid_a || P_.kind[b] != FluidParticle) continue;
       divr -= V * (xab * gx + yab * gy);
       images(xs_[b], ys_[b]);
@@ -510,8 +554,9 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
       if (pairF_[k] == 0 || P_.kind[b] != FluidParticle) continue;
       fluid = true, interior |= sys_.dirichlet[b] == RowSolved;
     }
-    sys_.dirichlet[a] =
-        !fluid ? RowOutside : (!interior ? RowSurface : (partner_[a] >= 0 ? RowGiven : RowSolved));
+    sys_.dirichlet[a] = !fluid || wallp_ == 0
+                            ? RowOutside
+                            : (!interior ? RowSurface : (partner_[a] >= 0 ? RowGiven : RowSolved));
   }
   // Pressures of the Dirichlet particles: 0 on the free surface; on an outer wall layer the last step's
   // pressure of its partner in the first layer plus the hydrostatic difference (the outer layers' own SPH
@@ -538,11 +583,60 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
       continue;
     }
     double D = 0, rhs = -ctx_.mass[a] * src[a];
+    // The pair coefficient of the Laplacian (0: not in the sum); a Neumann wall neighbour is a's mirror.
+    auto pairC = [&](int k, int b, bool *mirror) {
+      *mirror = wallp_ == 0 && P_.kind[b] != FluidParticle;
+      if (pairF_[k] == 0) return 0.0;
+      if (*mirror) return -2 * V * V * pairF_[k];
+      if (sys_.dirichlet[b] == RowOutside) return 0.0;
+      const double rs = ctx_.rho0[a] + ctx_.rho0[b];
+      return -8 * ctx_.mass[a] * ctx_.mass[b] / (rs * rs) * pairF_[k];
+    };
+    // -sph_laplacian_correction: C_ab -> C_ab - M_a . G_ab with M_a = sum_b C_ab (x_b - x_a) and G_ab the
+    // corrected gradient weights V L_a grad W_ab, so that the row is exact for a linear pressure also where
+    // the support is cut (next to the free surface); on a full lattice M_a = 0 and the row is eq. 7's.
+    double M[2] = {0, 0}, Lc[4] = {1, 0, 0, 1};
+    if (lapcorr_) {
+      double m[4] = {0, 0, 0, 0};
+      for (int k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k) {
+        const int b = nl_.index[k];
+        bool mirror;
+        const double C = pairC(k, b, &mirror);
+        if (pairF_[k] == 0) continue;
+        const double dxb = xs_[b] - xs_[a], dyb = ys_[b] - ys_[a];
+        m[0] += V * pairGx_[k] * dxb, m[1] += V * pairGx_[k] * dyb;
+        m[2] += V * pairGy_[k] * dxb, m[3] += V * pairGy_[k] * dyb;
+        M[0] += C * dxb, M[1] += C * dyb;
+      }
+      const double det = m[0] * m[3] - m[1] * m[2];
+      if (det > 0.1) Lc[0] = m[3] / det, Lc[1] = -m[1] / det, Lc[2] = -m[2] / det, Lc[3] = m[0] / det;
+      // Only a moderate correction: a row whose couplings would change by more than
+      // -sph_laplacian_correction_limit (or turn negative) is left as eq. 7's (unlimited, a dam break at dx =
+      // 4 mm blew up at t = 0.1 s).
+      double dsum = 0, csum = 0;
+      for (int k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k) {
+        bool mirror;
+        const double C = pairC(k, nl_.index[k], &mirror);
+        if (C == 0) continue;
+        const double w = V * (M[0] * (Lc[0] * pairGx_[k] + Lc[1] * pairGy_[k]) +
+                              M[1] * (Lc[2] * pairGx_[k] + Lc[3] * pairGy_[k]));
+        dsum += std::fabs(w), csum += C;
+        if (C - w < 0) dsum = 1e300;
+      }
+      if (dsum > lapcorr_limit_ * csum) M[0] = M[1] = 0;
+    }
     for (int k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k) {
       const int b = nl_.index[k];
-      if (pairF_[k] == 0 || sys_.dirichlet[b] == RowOutside) continue;
-      const double rs = ctx_.rho0[a] + ctx_.rho0[b];
-      const double C = -8 * ctx_.mass[a] * ctx_.mass[b] / (rs * rs) * pairF_[k];
+      bool mirror;
+      double C = pairC(k, b, &mirror);
+      if (C == 0) continue;
+      if (lapcorr_)
+        C -= V * (M[0] * (Lc[0] * pairGx_[k] + Lc[1] * pairGy_[k]) +
+                  M[1] * (Lc[2] * pairGx_[k] + Lc[3] * pairGy_[k]));
+      if (mirror) { // Neumann wall: p_b = p_a + WallJump: C (p_a - p_b) is known, on the right
+        rhs += C * WallJump(a, b, dt);
+        continue;
+      }
       D += C;
       if (!sys_.dirichlet[b])
         sys_.col.push_back(b), sys_.coef.push_back(C);
@@ -579,6 +673,18 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
     res->ok = false, res->what = what;
     PetscFunctionReturn(PETSC_SUCCESS);
   }
+  if (sys_.singular) {
+    // A closed box fixes the pressure up to a constant, which the forms with p_a + p_b feel: keep the mean
+    // fluid pressure at its hydrostatic value at the start.
+    double loc[2] = {0, 0}, sum[2];
+    for (PetscInt a = 0; a < n; ++a)
+      if (sys_.dirichlet[a] == RowSolved) loc[0] += pn_[a], loc[1] += 1;
+    PetscCallMPI(MPI_Allreduce(loc, sum, 2, MPI_DOUBLE, MPI_SUM, P_.comm));
+    const double shift = p_level_ - sum[0] / std::max(1.0, sum[1]);
+    for (PetscInt a = 0; a < n; ++a)
+      if (sys_.dirichlet[a] == RowSolved) pn_[a] += shift;
+    PetscCall(P_.Refresh(pn_));
+  }
 
   // 4. Correct (eqs. 8-11).
   PetscCall(PetscLogEventBegin(ev_grad_, 0, 0, 0, 0));
@@ -602,20 +708,25 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
         m[2] += V * pairGy_[k] * dxb, m[3] += V * pairGy_[k] * dyb;
       }
       const double det = m[0] * m[3] - m[1] * m[2];
-      if (det > 0.4) L[0] = m[3] / det, L[1] = -m[1] / det, L[2] = -m[2] / det, L[3] = m[0] / det;
+      // A support cut in half by the free surface has det ~0.39: corrected too (with 0.4 the surface row of a
+      // tank fell at g / 2).
+      if (det > 0.1) L[0] = m[3] / det, L[1] = -m[1] / det, L[2] = -m[2] / det, L[3] = m[0] / det;
     }
     double ax = 0, ay = 0;
     for (int k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k) {
       if (pairF_[k] == 0) continue;
       const int b = nl_.index[k];
       const double gxk = L[0] * pairGx_[k] + L[1] * pairGy_[k], gyk = L[2] * pairGx_[k] + L[3] * pairGy_[k];
+      const bool mirror = wallp_ == 0 && P_.kind[b] != FluidParticle;
+      const double pb = mirror ? pn_[a] + WallJump(a, b, dt) : pn_[b], rb = mirror ? rhot_[a] : rhot_[b],
+                   mb = mirror ? ctx_.mass[a] : ctx_.mass[b];
       double c;
       if (grad_ == 0)
-        c = V / rhot_[a] * (pn_[b] - pn_[a]);
+        c = V / rhot_[a] * (pb - pn_[a]);
       else if (grad_ == 1)
-        c = V / rhot_[a] * (pn_[a] + pn_[b]);
+        c = V / rhot_[a] * (pn_[a] + pb);
       else
-        c = ctx_.mass[b] * (pn_[a] / (rhot_[a] * rhot_[a]) + pn_[b] / (rhot_[b] * rhot_[b]));
+        c = mb * (pn_[a] / (rhot_[a] * rhot_[a]) + pb / (rb * rb));
       const double fx = -c * gxk, fy = -c * gyk;
       // Walls push only (paper section 5-1): in the forms with p_a + p_b a pull is a negative pressure,
       // dropped (the difference form has no such sign: it is the pressure gradient itself).

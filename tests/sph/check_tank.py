@@ -6,18 +6,19 @@
 Runs the tank with snapshots, and over the snapshots from t >= --from (the start-up transient excluded) takes the
 mean pressure of the lowest row of fluid particles. The reference is hydrostatic, rho g (H - dx/2 - y): the free
 surface particles, held at p = 0, sit half a spacing below the water line H. The ratio must lie in --band. Prints
-the ratio per snapshot.
+the ratio per snapshot. With --umax, the largest particle speed of the whole run (diagnostics u_max) must stay
+below it: particles at rest stay at rest.
 
-The bar is a regression guard on the pressure level, not the issue's 1 % (issue 4 is open on it). The tank is not
-at rest yet, and its time-mean bed pressure runs 15-20 % high. A pressure gradient with the wrong scale fails
-here, and the front-based dam-break and lock-exchange tests do not see it: halving the Colagrossi gradient roughly
-doubles the pressure the projection needs.
+Two uses (tests/sph/sph.cmake). With the default ISPH (dummy walls, Colagrossi gradient) the tank is not at rest
+and the bar is a regression guard on the pressure level: a gradient with the wrong scale fails, and the
+front-based tests do not see it. With the Neumann walls, the corrected gradient and the corrected Laplacian the
+tank is a discrete rest state, and the bars are the issue's: 1 % and a speed bound.
 """
 import glob, os, sys
 import h5py, numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
-from dctest import check_args, check_parser, fail, ok, run  # noqa: E402  (the harness's launcher)
+from dctest import check_args, check_parser, fail, ok, read_diag, run  # noqa: E402  (the harness's launcher)
 
 ap = check_parser(__doc__)
 ap.add_argument("--depth", type=float, required=True)
@@ -26,6 +27,7 @@ ap.add_argument("--rho", type=float, default=1000.0)
 ap.add_argument("--gravity", type=float, default=9.81)
 ap.add_argument("--from", dest="t_from", type=float, default=0.2)
 ap.add_argument("--band", default="0.95,1.30")
+ap.add_argument("--umax", type=float, default=None)  # [m/s]: bound on the largest speed over the run
 a, opts = check_args(ap)
 lo, hi = (float(x) for x in a.band.split(","))
 
@@ -50,4 +52,10 @@ mean = float(np.mean(ratios))
 print(f"time-mean ratio over {len(ratios)} snapshots from t = {a.t_from} s: {mean:.4f} (band [{lo}, {hi}])")
 if not (lo <= mean <= hi):
     fail(f"bed pressure / rho g (H - dx/2) = {mean:.4f} outside [{lo}, {hi}]")
+if a.umax is not None:
+    d = read_diag(a.out)
+    umax, steps = max(d["u_max"]), int(d["step"][-1])
+    print(f"largest particle speed over {steps} steps: {umax:.3e} m/s (bound {a.umax:g})")
+    if not umax <= a.umax:
+        fail(f"particles at rest moved: u_max {umax:.3e} m/s > {a.umax:g} over {steps} steps")
 ok()

@@ -9,6 +9,8 @@ cli_error(sph_negative_dx 1 "option -sph_dx: -1 must be > 0" ${SPH_LOCK} -sph_dx
 cli_error(sph_unknown_ppe 1 "Unknown option foo for -sph_ppe" ${SPH_LOCK} -sph_ppe foo)
 cli_error(sph_omega 1 "option -sph_explicit_omega: 3 must be in \\(0, 2\\)" ${SPH_LOCK} -sph_explicit_omega 3)
 cli_error(sph_ksp_unused 2 "option -ppe_ksp_type was not used" ${SPH_LOCK} -sph_ppe explicit -ppe_ksp_type cg)
+cli_error(sph_lapcorr_limit 1 "option -sph_laplacian_correction_limit: 2 must be in \\[0, 1\\]" ${SPH_LOCK}
+          -sph_laplacian_correction_limit 2)
 cli_error(sph_spacing 1 "more than 5 % apart" ${SPH_LOCK} -sph_dx 0.09)
 
 # --- verification: the two PPE solvers of eq. 7 agree on the same particles (a hydrostatic tank, void above) --
@@ -23,6 +25,17 @@ dcflow_test(verification_sph_tank_pressure "verification;mpi2" ${DCFLOW_PYTHON}
             ${CMAKE_CURRENT_SOURCE_DIR}/sph/check_tank.py ${DCFLOW} "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/sph_tank
             -n 2 --depth 0.2 --dx 0.005 --band 0.95,1.30 -- -options_file ${OPTS}/scenes/hydrostatic_tank.opts
             -options_file ${OPTS}/methods/sph.opts -sph_dx 0.005 -output_every 0.05)
+# The hydrostatic tank at rest (issue 4), with the walls, gradient and Laplacian that make it a discrete rest
+# state: -sph_wall_pressure neumann, -sph_pressure_gradient difference, -sph_laplacian_correction. Over 2 s
+# (2 155 steps, 2 ranks): the time-mean bed pressure within 1 % of rho g (H - dx/2) (measured 1.0000) and no
+# particle faster than 2 mm/s (measured 0.6 mm/s; the default ISPH reaches 1.2 m/s within 0.3 s). Without the
+# Laplacian correction the surface rows lift off and the tank blows up after ~1.2 s; with the dummy walls u_max
+# passes 0.05 m/s within 0.02 s.
+dcflow_test(verification_sph_tank_rest "verification;mpi2" ${DCFLOW_PYTHON}
+            ${CMAKE_CURRENT_SOURCE_DIR}/sph/check_tank.py ${DCFLOW} "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/sph_rest
+            -n 2 --depth 0.2 --dx 0.005 --band 0.99,1.01 --umax 2e-3 -- -options_file
+            ${OPTS}/scenes/hydrostatic_tank.opts -options_file ${OPTS}/methods/sph.opts -sph_wall_pressure neumann
+            -sph_pressure_gradient difference -sph_laplacian_correction -t_end 2 -output_every 0.1)
 # Neighbour lists rebuilt every 20 steps with a skin never miss a pair inside the support (brute force each step).
 dcflow_test(verification_sph_neighbours "verification;mpi2" ${DCTEST} run --dcflow ${DCFLOW}
             --mpiexec "${MPIRUN_STR}" -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/sph_nbr
