@@ -568,6 +568,25 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
       sys_.fixed[a] =
           P_.p[q] + (gravity_ ? scene_->gravity * (ctx_.rho0[a] - ctx_.rho_ref) * (P_.y[q] - P_.y[a]) : 0.0);
     }
+  // A closed box under Neumann walls has no Dirichlet row: the pressure is fixed up to a constant. One
+  // particle (the lowest id) is pinned at 0 and the right-hand side made consistent, which keeps the system
+  // nonsingular for AMG (BoomerAMG with the constant null space gave CG an indefinite preconditioner); the
+  // level is set after the solve.
+  bool pinned = false;
+  if (wallp_ == 0) {
+    PetscInt nd = 0, gnd;
+    for (PetscInt a = 0; a < n; ++a) nd += sys_.dirichlet[a] == RowSurface || sys_.dirichlet[a] == RowGiven;
+    PetscCallMPI(MPI_Allreduce(&nd, &gnd, 1, MPIU_INT, MPI_SUM, P_.comm));
+    if (gnd == 0) {
+      PetscInt lo = PETSC_MAX_INT, glo;
+      for (PetscInt a = 0; a < n; ++a)
+        if (P_.kind[a] == FluidParticle && sys_.dirichlet[a] == RowSolved) lo = std::min(lo, P_.gid[a]);
+      PetscCallMPI(MPI_Allreduce(&lo, &glo, 1, MPIU_INT, MPI_MIN, P_.comm));
+      for (PetscInt a = 0; a < n; ++a)
+        if (P_.gid[a] == glo && P_.kind[a] == FluidParticle) sys_.dirichlet[a] = RowGiven;
+      pinned = glo != PETSC_MAX_INT;
+    }
+  }
   PetscCall(P_.Refresh(rhot_));
   PetscCall(P_.Refresh(sys_.fixed));
   PetscCall(P_.RefreshInt(sys_.dirichlet));
@@ -609,6 +628,12 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
         M[0] += C * dxb, M[1] += C * dyb;
       }
       const double det = m[0] * m[3] - m[1] * m[2];
+      // Only where the support is mostly there (det >= 0.7; the second row under a flat surface has 0.90, the
+      // surface row 0.39): a particle of the surface that the div r test missed keeps eq. 7's row (corrected,
+      // a dam break at dx = 2 mm blew up at t = 0.15 s). Interior rows are corrected too: the predicted
+      // positions are not a lattice (with the correction next to the surface and the walls only, the tank
+      // grew a mode after 1.4 s).
+      if (det < 0.7) M[0] = M[1] = 0;
       if (det > 0.1) Lc[0] = m[3] / det, Lc[1] = -m[1] / det, Lc[2] = -m[2] / det, Lc[3] = m[0] / det;
       // Only a moderate correction: a row whose couplings would change by more than
       // -sph_laplacian_correction_limit (or turn negative) is left as eq. 7's (unlimited, a dam break at dx =
@@ -663,6 +688,14 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
       }
     PetscCallMPI(MPI_Allreduce(&nd, &gnd, 1, MPIU_INT, MPI_SUM, P_.comm));
     sys_.singular = gnd == 0;
+    if (pinned) { // consistent: the solved rows' right-hand sides sum to zero
+      double loc[2] = {0, 0}, sum[2];
+      for (PetscInt a = 0; a < n; ++a)
+        if (sys_.dirichlet[a] == RowSolved) loc[0] += sys_.rhs[a], loc[1] += 1;
+      PetscCallMPI(MPI_Allreduce(loc, sum, 2, MPI_DOUBLE, MPI_SUM, P_.comm));
+      for (PetscInt a = 0; a < n; ++a)
+        if (sys_.dirichlet[a] == RowSolved) sys_.rhs[a] -= sum[0] / std::max(1.0, sum[1]);
+    }
   }
   std::copy(P_.p.begin(), P_.p.end(), pn_.begin());
   PetscInt its = 0;
@@ -673,16 +706,17 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
     res->ok = false, res->what = what;
     PetscFunctionReturn(PETSC_SUCCESS);
   }
-  if (sys_.singular) {
+  if (sys_.singular || pinned) {
     // A closed box fixes the pressure up to a constant, which the forms with p_a + p_b feel: keep the mean
     // fluid pressure at its hydrostatic value at the start.
     double loc[2] = {0, 0}, sum[2];
     for (PetscInt a = 0; a < n; ++a)
-      if (sys_.dirichlet[a] == RowSolved) loc[0] += pn_[a], loc[1] += 1;
+      if (sys_.dirichlet[a] == RowSolved || (pinned && P_.kind[a] == FluidParticle))
+        loc[0] += pn_[a], loc[1] += 1;
     PetscCallMPI(MPI_Allreduce(loc, sum, 2, MPI_DOUBLE, MPI_SUM, P_.comm));
     const double shift = p_level_ - sum[0] / std::max(1.0, sum[1]);
     for (PetscInt a = 0; a < n; ++a)
-      if (sys_.dirichlet[a] == RowSolved) pn_[a] += shift;
+      if (sys_.dirichlet[a] == RowSolved || (pinned && P_.kind[a] == FluidParticle)) pn_[a] += shift;
     PetscCall(P_.Refresh(pn_));
   }
 

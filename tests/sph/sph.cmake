@@ -26,7 +26,8 @@ dcflow_test(verification_sph_tank_pressure "verification;mpi2" ${DCFLOW_PYTHON}
             -n 2 --depth 0.2 --dx 0.005 --band 0.95,1.30 -- -options_file ${OPTS}/scenes/hydrostatic_tank.opts
             -options_file ${OPTS}/methods/sph.opts -sph_dx 0.005 -output_every 0.05)
 # The hydrostatic tank at rest (issue 4), with the walls, gradient and Laplacian that make it a discrete rest
-# state: -sph_wall_pressure neumann, -sph_pressure_gradient difference, -sph_laplacian_correction. Over 2 s
+# state (methods/sph_free_surface.opts: -sph_wall_pressure neumann, -sph_pressure_gradient difference,
+# -sph_laplacian_correction). Over 2 s
 # (2 155 steps, 2 ranks): the time-mean bed pressure within 1 % of rho g (H - dx/2) (measured 1.0000) and no
 # particle faster than 2 mm/s (measured 0.6 mm/s; the default ISPH reaches 1.2 m/s within 0.3 s). Without the
 # Laplacian correction the surface rows lift off and the tank blows up after ~1.2 s; with the dummy walls u_max
@@ -34,8 +35,8 @@ dcflow_test(verification_sph_tank_pressure "verification;mpi2" ${DCFLOW_PYTHON}
 dcflow_test(verification_sph_tank_rest "verification;mpi2" ${DCFLOW_PYTHON}
             ${CMAKE_CURRENT_SOURCE_DIR}/sph/check_tank.py ${DCFLOW} "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/sph_rest
             -n 2 --depth 0.2 --dx 0.005 --band 0.99,1.01 --umax 2e-3 -- -options_file
-            ${OPTS}/scenes/hydrostatic_tank.opts -options_file ${OPTS}/methods/sph.opts -sph_wall_pressure neumann
-            -sph_pressure_gradient difference -sph_laplacian_correction -t_end 2 -output_every 0.1)
+            ${OPTS}/scenes/hydrostatic_tank.opts -options_file ${OPTS}/methods/sph.opts -options_file
+            ${OPTS}/methods/sph_free_surface.opts -t_end 2 -output_every 0.1)
 # Neighbour lists rebuilt every 20 steps with a skin never miss a pair inside the support (brute force each step).
 dcflow_test(verification_sph_neighbours "verification;mpi2" ${DCTEST} run --dcflow ${DCFLOW}
             --mpiexec "${MPIRUN_STR}" -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/sph_nbr
