@@ -91,16 +91,17 @@ private:
   double Hydrostatic(double x, double y) const;
   // -sph_wall_pressure neumann: the pressure of wall particle b as fluid particle a sees it, minus p_a. The
   // projection's Neumann condition dp/dn = rho u~.n / dt (n into the wall; the corrected velocity then has no
-  // normal component there) across the normal distance s from a to b: rho0_a s (u~_a . n) / dt. At rest
-  // u~ = g dt and this is the hydrostatic rho g s.
+  // normal component there) across the offset from a to b in each direction b lies beyond a wall (both in a
+  // corner: one normal per corner particle put a jump of ~5e4 Pa between neighbours where a dam-break front
+  // hit the side wall); along a side wall the body force's hydrostatic variation. At rest u~ = g dt and this
+  // is the hydrostatic rho g (y_a - y_b).
   double WallJump(PetscInt a, PetscInt b, double dt) const {
-    const PetscInt k = P_.kind[b];
-    const double nx = k == WallLeft ? -1 : (k == WallRight ? 1 : 0),
-                 ny = k == WallBottom ? -1 : (k == WallTop ? 1 : 0);
-    const double dxw = xs_[b] - xs_[a], dyw = ys_[b] - ys_[a], s = dxw * nx + dyw * ny;
-    // Along the wall the pressure varies as the body force says (hydrostatic along a side wall).
-    const double fy = gravity_ ? GravityAcceleration(ctx_, a) : 0.0, ty = dyw - s * ny;
-    return ctx_.rho0[a] * (s * (us_[a] * nx + vs_[a] * ny) / dt + ty * fy);
+    const Scene &sc = *scene_;
+    const bool bx = (ctx_.wall[Left] && xs_[b] < 0) || (ctx_.wall[Right] && xs_[b] > sc.lx),
+               by = (ctx_.wall[Bottom] && ys_[b] < 0) || (ctx_.wall[Top] && ys_[b] > sc.ly);
+    const double dxw = xs_[b] - xs_[a], dyw = ys_[b] - ys_[a];
+    const double fy = gravity_ ? GravityAcceleration(ctx_, a) : 0.0;
+    return ctx_.rho0[a] * ((bx ? dxw * us_[a] : 0.0) / dt + (by ? dyw * vs_[a] / dt : dyw * fy));
   }
   // A closed box under Neumann walls (no Dirichlet row): the mean fluid pressure, kept at its start value.
   double p_level_ = 0;
