@@ -881,6 +881,39 @@ PetscErrorCode SphMethod::Diagnose(Diagnostics *d) {
   d->nose_x = gmx[0] > -1e299 ? gmx[0] : 0.0;
   d->mass_dense = sum[0];
   d->kinetic_energy = sum[1];
+  // Particle spacing (issue 6): each fluid particle's nearest-neighbour distance over the initial spacing, as
+  // a histogram in bins of 0.01 over [0, 3): tensile clumping shows as small values, voids and stray
+  // particles as large ones. nn_min and nn_max are the extremes, nn_p01 and nn_p99 the 1st and 99th
+  // percentiles.
+  const int nbin = 300;
+  std::vector<double> hist(nbin, 0.0), ghist(nbin);
+  double ext[2] = {1e300, 1e300}, gext[2];
+  const double margin = 2 * ex_; // the interior: two spacings from every wall (the wall guard jams corners)
+  for (PetscInt a = 0; a < P_.n_own; ++a) {
+    if (P_.kind[a] != FluidParticle) continue;
+    if ((ctx_.wall[Left] && P_.x[a] < margin) || (ctx_.wall[Right] && P_.x[a] > s.lx - margin) ||
+        (ctx_.wall[Bottom] && P_.y[a] < margin) || (ctx_.wall[Top] && P_.y[a] > s.ly - margin))
+      continue;
+    double best = 1e300;
+    for (int k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k) {
+      const int b = nl_.index[k];
+      best = std::min(best,
+                      (P_.x[a] - P_.x[b]) * (P_.x[a] - P_.x[b]) + (P_.y[a] - P_.y[b]) * (P_.y[a] - P_.y[b]));
+    }
+    const double q = best < 1e299 ? std::sqrt(best) / ex_ : 3.0;
+    hist[std::min(nbin - 1, (int)(q / 0.01))] += 1;
+    ext[0] = std::min(ext[0], q), ext[1] = std::min(ext[1], -q);
+  }
+  // ext[1] holds min(-q): one MPI_MIN for both extremes.
+  PetscCallMPI(MPI_Allreduce(hist.data(), ghist.data(), nbin, MPI_DOUBLE, MPI_SUM, P_.comm));
+  PetscCallMPI(MPI_Allreduce(ext, gext, 2, MPI_DOUBLE, MPI_MIN, P_.comm));
+  double total = 0, cum = 0, p01 = 0, p99 = 0;
+  for (double h : ghist) total += h;
+  for (int k = 0; k < nbin; ++k) {
+    if (cum < 0.01 * total && cum + ghist[k] >= 0.01 * total) p01 = 0.01 * (k + 1);
+    if (cum < 0.99 * total && cum + ghist[k] >= 0.99 * total) p99 = 0.01 * (k + 1);
+    cum += ghist[k];
+  }
   d->extra = {{"u_max", gmx[1]},
               {"p_max", gmx[2]},
               {"y_max", gmx[3]},
@@ -888,7 +921,11 @@ PetscErrorCode SphMethod::Diagnose(Diagnostics *d) {
               {"free_surface", (PetscReal)n_surface_},
               {"wall_crossings", (PetscReal)crossings_},
               {"nbr_rebuilds", (PetscReal)rebuilds_},
-              {"ppe_residual", ppe_res_}};
+              {"ppe_residual", ppe_res_},
+              {"nn_min", gext[0]},
+              {"nn_p01", p01},
+              {"nn_p99", p99},
+              {"nn_max", -gext[1]}};
   if (check_nbrs_) d->extra.emplace_back("nbr_missed", (PetscReal)missed_);
   PetscFunctionReturn(PETSC_SUCCESS);
 }

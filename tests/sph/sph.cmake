@@ -46,9 +46,15 @@ dcflow_test(verification_sph_neighbours "verification;mpi2" ${DCTEST} run --dcfl
 # --- validation ------------------------------------------------------------------------------------------------
 # Lock exchange at the real saltwater ratio 1012/998, g = 9.81 (the paper had to enlarge the difference):
 # Fr = U / sqrt(g'H) in [0.40, 0.50] as for the LES (Benjamin 1968: 0.5 without losses). dx = 0.01 m, 2 ranks.
-dcflow_test(validation_lock_exchange_sph "validation;mpi2" ${DCTEST} run --dcflow ${DCFLOW}
+# No clumping nor gaps in the interior over the 1 000 steps (issue 6): the nearest-neighbour distance of every
+# interior particle (two spacings from the walls) stays >= 0.3 dx (measured 0.41), its 1st percentile >= 0.4 dx
+# (0.49), its 99th percentile and maximum <= 1.3 and 1.5 dx (1.03, 1.18). Without the shifting's anti-clumping
+# term (0.2 (W / W(dx))^4) the minimum falls to 0.004 dx and the 1st percentile to 0.18, while Fr stays in band.
+dcflow_test(validation_lock_exchange_sph "validation;mpi2;stability" ${DCTEST} run --dcflow ${DCFLOW}
             --mpiexec "${MPIRUN_STR}" -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/lock_sph
-            --expect front_fr=0.40,0.50 --expect diag.mass_dense.relchange=0,1e-12 -- ${SPH_LOCK} -sph_dx 0.01)
+            --expect front_fr=0.40,0.50 --expect diag.mass_dense.relchange=0,1e-12 --expect diag.nn_min.min=0.3,1
+            --expect diag.nn_p01.min=0.4,1 --expect diag.nn_p99.max=1,1.3 --expect diag.nn_max.max=1,1.5 --
+            ${SPH_LOCK} -sph_dx 0.01)
 # Dam break, void above, 5 000 particles (dx = 2 mm, as the paper's Fig. 2): surge front against Martin & Moyce
 # (1952). Measured here: 7.8 % mean relative error in Z on 2 ranks (the issue's target is 5 %: not met yet).
 dcflow_test(validation_dam_break_sph "validation;mpi2" ${DCFLOW_PYTHON}
