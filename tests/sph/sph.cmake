@@ -90,6 +90,14 @@ dcflow_test(restart_sph_2to1 "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLO
 dcflow_test(stability_sph_dam_impact "stability;mpi2" ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}"
             -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/sph_impact --expect diag.mass_dense.relchange=0,1e-12
             --expect diag.cfl.max=0,0.3 --expect diag.p_max.max=0,1e6 -- ${SPH_DAM} -sph_dx 0.004 -t_end 1.0)
+# The real saltwater lock exchange (1012/998, g = 9.81) to t/t0 = 20 (issue 6), dx = 1 cm, 2 ranks, through the
+# front's impact on the end wall and the sloshing after it: no particle lost, the dense mass exact, no speed above
+# 0.5 m/s (measured 0.20; the front moves at 0.074 m/s), the interior spacing without clumping or gaps (nearest
+# neighbour >= 0.25 dx, 1st percentile >= 0.4, maximum <= 1.5; measured 0.35, 0.49, 1.19). 1 549 steps, 26 s.
+dcflow_test(stability_sph_lock_t0_20 "stability;mpi2" ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}"
+            -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/sph_lock20 --expect diag.t_over_t0.last=20,21
+            --expect diag.mass_dense.relchange=0,1e-12 --expect diag.u_max.max=0,0.5 --expect diag.nn_min.min=0.25,1
+            --expect diag.nn_p01.min=0.4,1 --expect diag.nn_max.max=1,1.5 -- ${SPH_LOCK} -sph_dx 0.01 -t_end 24.2)
 # A fixed step far above the limit is caught within a few steps with the clean error (and a checkpoint).
 dcflow_test(stability_sph_dt_above_limit "cli;stability" ${DCTEST} error --code 2 --match "CFL blow-up"
             --out ${CMAKE_CURRENT_BINARY_DIR}/sph_dt -- ${MPIRUN} -n 2 ${DCFLOW} ${SPH_DAM} -sph_dx 0.004 -dt 5e-3
