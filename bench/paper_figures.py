@@ -78,6 +78,17 @@ def draw_density(ax, path, lx, ly, vmin, vmax):
                      interpolation="nearest", aspect="auto")
 
 
+def density_panel(ax, snaps, want, lx, ly, title, fontsize):
+    """The snapshot nearest to t/t0 = want in ax, titled "TITLE, t/t0 = ..."; returns the mappable."""
+    tt, path = nearest(snaps, want)
+    im = draw_density(ax, path, lx, ly, 998.0, 1012.0)
+    ax.set_xlim(0, lx)
+    ax.set_ylim(0, ly)
+    ax.set_title(f"{title}, t/t0 = {tt:.2f}", fontsize=fontsize)
+    ax.tick_params(labelsize=7)
+    return im
+
+
 def mm_front():
     rows = [l for l in open(MM) if not l.startswith("#")]
     ref = [(float(r["T"]), float(r["Z"])) for r in csv.DictReader(rows)]
@@ -163,20 +174,13 @@ def main():
 
     # Fig. 4: density, LES | SPH.
     lx, ly = S["lock_les"]["domain"]["lx"], S["lock_les"]["domain"]["ly"]
-    rmin, rmax = 998.0, 1012.0
     fig, axes = plt.subplots(len(FIG4_TIMES), 2, figsize=(12, 1.25 * len(FIG4_TIMES) + 0.8), sharex=True,
                              sharey=True, layout="constrained")
     for col, key, lab in ((0, "lock_les", f"VOF-LES {a.les_grid}"),
                           (1, "lock_sph", f"ISPH dx = {a.sph_dx * 1e3:g} mm ({S['lock_sph'].get('particles')} particles)")):
         snaps = snapshots(runs[key])
         for row, want in enumerate(FIG4_TIMES):
-            tt, path = nearest(snaps, want)
-            ax = axes[row, col]
-            im = draw_density(ax, path, lx, ly, rmin, rmax)
-            ax.set_xlim(0, lx)
-            ax.set_ylim(0, ly)
-            ax.set_title(f"{lab}, t/t0 = {tt:.2f}", fontsize=8)
-            ax.tick_params(labelsize=7)
+            im = density_panel(axes[row, col], snaps, want, lx, ly, lab, 8)
     fig.colorbar(im, ax=axes, label=r"$\rho$ [kg m$^{-3}$]", shrink=0.6)
     fig.suptitle("Fig. 4: immiscible lock exchange, density (1012 / 998 kg/m$^3$, g = 9.81)", fontsize=10)
     fig.savefig(results_path("paper_fig4", tag) + ".png", dpi=110)
@@ -231,10 +235,7 @@ def main():
     fig, axes = plt.subplots(len(FIG6_TIMES), 1, figsize=(10, 1.6 * len(FIG6_TIMES) + 0.6), sharex=True,
                              layout="constrained")
     for ax, want in zip(np.atleast_1d(axes), FIG6_TIMES):
-        tt, path = nearest(snaps, want)
-        im = draw_density(ax, path, lx, ly, rmin, rmax)
-        ax.set_title(f"miscible VOF-LES {a.misc_grid}, t/t0 = {tt:.2f}", fontsize=9)
-        ax.tick_params(labelsize=7)
+        im = density_panel(ax, snaps, want, lx, ly, f"miscible VOF-LES {a.misc_grid}", 9)
     fig.colorbar(im, ax=axes, label=r"$\rho$ [kg m$^{-3}$]", shrink=0.8)
     fig.suptitle("Fig. 6: miscible lock exchange, Kelvin-Helmholtz billows", fontsize=10)
     fig.savefig(results_path("paper_fig6", tag) + ".png", dpi=120)

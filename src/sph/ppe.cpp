@@ -1,12 +1,24 @@
 #include "sph/ppe.hpp"
 #include "common/log.hpp"
 #include "common/options.hpp"
+#include <algorithm>
 #include <cmath>
 
 namespace dcflow::sph {
 
 namespace {
 const char *const ppe_names[] = {"assembled", "explicit"};
+}
+
+PetscErrorCode RemoveSolvedMean(MPI_Comm comm, const PpeSystem &s, PetscInt n, double *v) {
+  PetscFunctionBeginUser;
+  double loc[2] = {0, 0}, sum[2];
+  for (PetscInt a = 0; a < n; ++a)
+    if (s.dirichlet[a] == RowSolved) loc[0] += v[a], loc[1] += 1;
+  PetscCallMPI(MPI_Allreduce(loc, sum, 2, MPI_DOUBLE, MPI_SUM, comm));
+  for (PetscInt a = 0; a < n; ++a)
+    if (s.dirichlet[a] == RowSolved) v[a] -= sum[0] / std::max(1.0, sum[1]);
+  PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 const char *Ppe::TypeName() const {
@@ -195,14 +207,7 @@ PetscErrorCode Ppe::SolveExplicit(const Particles &P, const PpeSystem &s, std::v
   const PetscInt n = P.n_own;
   // A consistent right-hand side for a closed box (the constants are the null space).
   std::vector<double> rhs(s.rhs.begin(), s.rhs.begin() + n);
-  if (s.singular) {
-    double loc[2] = {0, 0}, sum[2];
-    for (PetscInt a = 0; a < n; ++a)
-      if (s.dirichlet[a] == RowSolved) loc[0] += rhs[a], loc[1] += 1;
-    PetscCallMPI(MPI_Allreduce(loc, sum, 2, MPI_DOUBLE, MPI_SUM, P.comm));
-    for (PetscInt a = 0; a < n; ++a)
-      if (s.dirichlet[a] == RowSolved) rhs[a] -= sum[0] / sum[1];
-  }
+  if (s.singular) PetscCall(RemoveSolvedMean(P.comm, s, n, rhs.data()));
   double bl = 0, bn;
   for (PetscInt a = 0; a < n; ++a) bl += rhs[a] * rhs[a];
   PetscCallMPI(MPI_Allreduce(&bl, &bn, 1, MPI_DOUBLE, MPI_SUM, P.comm));

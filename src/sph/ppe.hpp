@@ -42,6 +42,10 @@ struct PpeSystem {
   bool singular = false;           // no Dirichlet particle on any rank
 };
 
+// Subtracts from the owned values v[0..n) their mean over the solved rows (RowSolved) of every rank: a
+// consistent right-hand side for a system whose null space is the constant on those rows.
+PetscErrorCode RemoveSolvedMean(MPI_Comm comm, const PpeSystem &s, PetscInt n, double *v);
+
 class Ppe {
 public:
   enum Type { Assembled = 0, Explicit = 1 };

@@ -77,6 +77,10 @@ private:
   double dt_prev_ = 0;
   // Work (owned, then ghosts).
   std::vector<double> us_, vs_, xs_, ys_, rhot_, pn_, un_, vn_, xn_, yn_, pairF_, pairGx_, pairGy_;
+  // The kernel-gradient correction of each owned particle at x~ (Bonet & Lok 1999): the inverse of the moment
+  // matrix sum_b V grad W_ab (x_b - x_a) (4 per particle; the identity where det <= 0.1) and that det. Shared
+  // by the difference gradient and the Laplacian correction.
+  std::vector<double> corr_, corr_det_;
   PpeSystem sys_;
   // Diagnostics of the last step.
   PetscInt n_surface_ = 0, crossings_ = 0, missed_ = 0;
@@ -591,6 +595,27 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
   PetscCall(P_.Refresh(rhot_));
   PetscCall(P_.Refresh(sys_.fixed));
   PetscCall(P_.RefreshInt(sys_.dirichlet));
+  if (lapcorr_ || (grad_ == 0 && correct_)) {
+    corr_.assign(4 * n, 0.0), corr_det_.assign(n, 0.0);
+    for (PetscInt a = 0; a < n; ++a) {
+      double m[4] = {0, 0, 0, 0}, *L = &corr_[4 * a];
+      for (int k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k) {
+        if (pairF_[k] == 0) continue;
+        const int b = nl_.index[k];
+        const double dxb = xs_[b] - xs_[a], dyb = ys_[b] - ys_[a];
+        m[0] += V * pairGx_[k] * dxb, m[1] += V * pairGx_[k] * dyb;
+        m[2] += V * pairGy_[k] * dxb, m[3] += V * pairGy_[k] * dyb;
+      }
+      const double det = m[0] * m[3] - m[1] * m[2];
+      corr_det_[a] = det;
+      // A support cut in half by the free surface has det ~0.39: corrected too (with 0.4 the surface row of a
+      // tank fell at g / 2).
+      if (det > 0.1)
+        L[0] = m[3] / det, L[1] = -m[1] / det, L[2] = -m[2] / det, L[3] = m[0] / det;
+      else
+        L[0] = 1, L[3] = 1;
+    }
+  }
   PetscCall(PetscLogEventEnd(ev_cont_, 0, 0, 0, 0));
 
   // 3. Pressure (eqs. 6-7): rows scaled by -m_a, symmetric coefficients with the reference densities.
@@ -615,27 +640,25 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
     // -sph_laplacian_correction: C_ab -> C_ab - M_a . G_ab with M_a = sum_b C_ab (x_b - x_a) and G_ab the
     // corrected gradient weights V L_a grad W_ab, so that the row is exact for a linear pressure also where
     // the support is cut (next to the free surface); on a full lattice M_a = 0 and the row is eq. 7's.
-    double M[2] = {0, 0}, Lc[4] = {1, 0, 0, 1};
+    double M[2] = {0, 0};
+    const double *Lc = lapcorr_ ? &corr_[4 * a] : nullptr;
+    auto weight = [&](int k) { // M_a . G_ab
+      return V * (M[0] * (Lc[0] * pairGx_[k] + Lc[1] * pairGy_[k]) +
+                  M[1] * (Lc[2] * pairGx_[k] + Lc[3] * pairGy_[k]));
+    };
     if (lapcorr_) {
-      double m[4] = {0, 0, 0, 0};
       for (int k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k) {
         const int b = nl_.index[k];
         bool mirror;
         const double C = pairC(k, b, &mirror);
-        if (pairF_[k] == 0) continue;
-        const double dxb = xs_[b] - xs_[a], dyb = ys_[b] - ys_[a];
-        m[0] += V * pairGx_[k] * dxb, m[1] += V * pairGx_[k] * dyb;
-        m[2] += V * pairGy_[k] * dxb, m[3] += V * pairGy_[k] * dyb;
-        M[0] += C * dxb, M[1] += C * dyb;
+        M[0] += C * (xs_[b] - xs_[a]), M[1] += C * (ys_[b] - ys_[a]);
       }
-      const double det = m[0] * m[3] - m[1] * m[2];
       // Only where the support is mostly there (det >= 0.7; the second row under a flat surface has 0.90, the
       // surface row 0.39): a particle of the surface that the div r test missed keeps eq. 7's row (corrected,
       // a dam break at dx = 2 mm blew up at t = 0.15 s). Interior rows are corrected too: the predicted
       // positions are not a lattice (with the correction next to the surface and the walls only, the tank
       // grew a mode after 1.4 s).
-      if (det < 0.7) M[0] = M[1] = 0;
-      if (det > 0.1) Lc[0] = m[3] / det, Lc[1] = -m[1] / det, Lc[2] = -m[2] / det, Lc[3] = m[0] / det;
+      if (corr_det_[a] < 0.7) M[0] = M[1] = 0;
       // Only a moderate correction: a row whose couplings would change by more than
       // -sph_laplacian_correction_limit (or turn negative) is left as eq. 7's (unlimited, a dam break at dx =
       // 4 mm blew up at t = 0.1 s).
@@ -644,8 +667,7 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
         bool mirror;
         const double C = pairC(k, nl_.index[k], &mirror);
         if (C == 0) continue;
-        const double w = V * (M[0] * (Lc[0] * pairGx_[k] + Lc[1] * pairGy_[k]) +
-                              M[1] * (Lc[2] * pairGx_[k] + Lc[3] * pairGy_[k]));
+        const double w = weight(k);
         dsum += std::fabs(w), csum += C;
         if (C - w < 0) dsum = 1e300;
       }
@@ -656,9 +678,7 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
       bool mirror;
       double C = pairC(k, b, &mirror);
       if (C == 0) continue;
-      if (lapcorr_)
-        C -= V * (M[0] * (Lc[0] * pairGx_[k] + Lc[1] * pairGy_[k]) +
-                  M[1] * (Lc[2] * pairGx_[k] + Lc[3] * pairGy_[k]));
+      if (lapcorr_) C -= weight(k);
       if (mirror) { // Neumann wall: p_b = p_a + WallJump: C (p_a - p_b) is known, on the right
         rhs += C * WallJump(a, b, dt);
         continue;
@@ -689,14 +709,7 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
       }
     PetscCallMPI(MPI_Allreduce(&nd, &gnd, 1, MPIU_INT, MPI_SUM, P_.comm));
     sys_.singular = gnd == 0;
-    if (pinned) { // consistent: the solved rows' right-hand sides sum to zero
-      double loc[2] = {0, 0}, sum[2];
-      for (PetscInt a = 0; a < n; ++a)
-        if (sys_.dirichlet[a] == RowSolved) loc[0] += sys_.rhs[a], loc[1] += 1;
-      PetscCallMPI(MPI_Allreduce(loc, sum, 2, MPI_DOUBLE, MPI_SUM, P_.comm));
-      for (PetscInt a = 0; a < n; ++a)
-        if (sys_.dirichlet[a] == RowSolved) sys_.rhs[a] -= sum[0] / std::max(1.0, sum[1]);
-    }
+    if (pinned) PetscCall(RemoveSolvedMean(P_.comm, sys_, n, sys_.rhs.data())); // consistent
   }
   std::copy(P_.p.begin(), P_.p.end(), pn_.begin());
   PetscInt its = 0;
@@ -710,14 +723,16 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
   if (sys_.singular || pinned) {
     // A closed box fixes the pressure up to a constant, which the forms with p_a + p_b feel: keep the mean
     // fluid pressure at its hydrostatic value at the start.
+    auto levelled = [&](PetscInt a) {
+      return sys_.dirichlet[a] == RowSolved || (pinned && P_.kind[a] == FluidParticle);
+    };
     double loc[2] = {0, 0}, sum[2];
     for (PetscInt a = 0; a < n; ++a)
-      if (sys_.dirichlet[a] == RowSolved || (pinned && P_.kind[a] == FluidParticle))
-        loc[0] += pn_[a], loc[1] += 1;
+      if (levelled(a)) loc[0] += pn_[a], loc[1] += 1;
     PetscCallMPI(MPI_Allreduce(loc, sum, 2, MPI_DOUBLE, MPI_SUM, P_.comm));
     const double shift = p_level_ - sum[0] / std::max(1.0, sum[1]);
     for (PetscInt a = 0; a < n; ++a)
-      if (sys_.dirichlet[a] == RowSolved || (pinned && P_.kind[a] == FluidParticle)) pn_[a] += shift;
+      if (levelled(a)) pn_[a] += shift;
     PetscCall(P_.Refresh(pn_));
   }
 
@@ -732,21 +747,8 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
     }
     // Kernel gradient correction (Bonet & Lok 1999) of the difference form: exact for a linear pressure, also
     // where the support is cut by the free surface.
-    double L[4] = {1, 0, 0, 1};
-    if (grad_ == 0 && correct_) {
-      double m[4] = {0, 0, 0, 0};
-      for (int k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k) {
-        if (pairF_[k] == 0) continue;
-        const int b = nl_.index[k];
-        const double dxb = xs_[b] - xs_[a], dyb = ys_[b] - ys_[a];
-        m[0] += V * pairGx_[k] * dxb, m[1] += V * pairGx_[k] * dyb;
-        m[2] += V * pairGy_[k] * dxb, m[3] += V * pairGy_[k] * dyb;
-      }
-      const double det = m[0] * m[3] - m[1] * m[2];
-      // A support cut in half by the free surface has det ~0.39: corrected too (with 0.4 the surface row of a
-      // tank fell at g / 2).
-      if (det > 0.1) L[0] = m[3] / det, L[1] = -m[1] / det, L[2] = -m[2] / det, L[3] = m[0] / det;
-    }
+    static const double identity[4] = {1, 0, 0, 1};
+    const double *L = grad_ == 0 && correct_ ? &corr_[4 * a] : identity;
     double ax = 0, ay = 0;
     for (int k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k) {
       if (pairF_[k] == 0) continue;
