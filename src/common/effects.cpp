@@ -4,7 +4,9 @@ namespace dcflow {
 
 const std::vector<EffectInfo> &KnownEffects() {
   static const std::vector<EffectInfo> known = {
-      {"gravity", "body force g (-gravity) acting on the density difference", {"-gravity"}},
+      {"gravity",
+       "body force g (-gravity, in -y) acting on the density difference, and -gravity_x along +x",
+       {"-gravity", "-gravity_x"}},
       {"viscosity",
        "molecular viscosity of both fluids (-dense_nu, -ambient_nu)",
        {"-dense_nu", "-ambient_nu"}},

@@ -4,7 +4,7 @@
 
 namespace dcflow {
 
-static const char *const bc_names[] = {"wall", "slip", "outflow", "open"};
+static const char *const bc_names[] = {"wall", "slip", "outflow", "open", "periodic"};
 static const char *const flow_names[] = {"none", "taylor_green"};
 static const char *const side_names[] = {"left", "right", "bottom", "top"};
 
@@ -24,9 +24,9 @@ bool Scene::InDense(PetscReal x, PetscReal y) const {
 }
 
 PetscErrorCode SceneFromOptions(Scene *s) {
-  static const char *reals[] = {"-domain_lx",       "-domain_ly",   "-gravity",     "-dense_rho",
-                                "-dense_nu",        "-ambient_rho", "-ambient_nu",  "-surface_tension_sigma",
-                                "-diffusion_kappa", "-t_end",       "-length_scale"};
+  static const char *reals[] = {"-domain_lx",       "-domain_ly",   "-gravity",      "-dense_rho",
+                                "-dense_nu",        "-ambient_rho", "-ambient_nu",   "-surface_tension_sigma",
+                                "-diffusion_kappa", "-t_end",       "-length_scale", "-gravity_x"};
   char name[256] = "custom", effects[1024] = "";
   PetscReal region[64], circle[63];
   PetscInt nregion = 64, ncircle = 63;
@@ -54,15 +54,20 @@ PetscErrorCode SceneFromOptions(Scene *s) {
     PetscCall(PetscSNPrintf(opt, sizeof opt, "-bc_%s", side_names[k]));
     PetscCall(PetscSNPrintf(help, sizeof help,
                             "Boundary on the %s side: wall (no-slip), slip (free-slip/symmetry), outflow "
-                            "(convective), open (free surface)",
+                            "(convective), open (free surface), periodic (left and right together)",
                             side_names[k]));
-    PetscCall(PetscOptionsEList(opt, help, "", bc_names, 4, bc_names[bc[k]], &bc[k], NULL));
+    PetscCall(PetscOptionsEList(opt, help, "", bc_names, 5, bc_names[bc[k]], &bc[k], NULL));
   }
   PetscCall(PetscOptionsString("-effects",
                                "Comma list of effects: gravity,viscosity,interface,surface_tension,diffusion",
                                "", effects, effects, sizeof effects, NULL));
   PetscCall(PetscOptionsReal("-gravity", "Gravity [m/s^2], acting in -y (effect gravity)", "", s->gravity,
                              &s->gravity, NULL));
+  PetscCall(
+      PetscOptionsReal("-gravity_x",
+                       "Body force along +x [m/s^2] (effect gravity): a tilted channel, or the drive of "
+                       "a periodic channel flow",
+                       "", s->gravity_x, &s->gravity_x, NULL));
   PetscCall(PetscOptionsReal("-dense_rho", "Density of the dense fluid [kg/m^3]", "", s->dense.rho,
                              &s->dense.rho, NULL));
   PetscCall(PetscOptionsReal("-dense_nu", "Kinematic viscosity of the dense fluid [m^2/s] (effect viscosity)",
@@ -109,10 +114,20 @@ PetscErrorCode SceneFromOptions(Scene *s) {
   PetscCall(OptionRequireNonNegative("-dense_nu", s->dense.nu));
   PetscCall(OptionRequireNonNegative("-ambient_nu", s->ambient.nu));
   if (!s->effects.Has("viscosity")) s->dense.nu = s->ambient.nu = 0;
-  if (s->effects.Has("gravity"))
-    PetscCall(OptionRequirePositive("-gravity", s->gravity));
-  else
-    s->gravity = 0;
+  if (s->effects.Has("gravity")) {
+    PetscCall(OptionRequireNonNegative("-gravity", s->gravity));
+    DcCheckInput(s->gravity > 0 || s->gravity_x != 0,
+                 "options -gravity 0 and -gravity_x 0: effect gravity needs a body force (or drop it from "
+                 "-effects)");
+  } else
+    s->gravity = s->gravity_x = 0;
+  // Periodic boundaries pair up: left with right (the only periodic direction).
+  DcCheckInput((s->bc[Left] == Bc::Periodic) == (s->bc[Right] == Bc::Periodic),
+               "options -bc_left %s and -bc_right %s: periodic needs both sides periodic",
+               bc_names[(int)s->bc[Left]], bc_names[(int)s->bc[Right]]);
+  for (int k : {(int)Bottom, (int)Top})
+    DcCheckInput(s->bc[k] != Bc::Periodic,
+                 "option -bc_%s periodic: only the left and right sides can be periodic", side_names[k]);
   if (s->effects.Has("surface_tension")) PetscCall(OptionRequirePositive("-surface_tension_sigma", s->sigma));
   if (s->effects.Has("diffusion")) PetscCall(OptionRequirePositive("-diffusion_kappa", s->kappa));
 

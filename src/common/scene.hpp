@@ -9,7 +9,7 @@
 
 namespace dcflow {
 
-enum class Bc { Wall, Slip, Outflow, Open };
+enum class Bc { Wall, Slip, Outflow, Open, Periodic };
 enum Side { Left = 0, Right = 1, Bottom = 2, Top = 3 };
 const char *BcName(Bc b);
 const char *SideName(int side);
@@ -34,7 +34,10 @@ struct Scene {
   PetscReal lx = 0, ly = 0;
   std::array<Bc, 4> bc{Bc::Wall, Bc::Wall, Bc::Wall, Bc::Wall};
   PetscReal gravity = 0; // [m/s^2], acting in -y; 0 when the gravity effect is not listed
-  Fluid dense, ambient;  // ambient.rho == 0: void (free surface, nothing above)
+  // [m/s^2], the body force along +x (effect gravity): a tilted channel, or the pressure drop that drives a
+  // periodic channel flow (Poiseuille); not balanced by the hydrostatic split of the y part.
+  PetscReal gravity_x = 0;
+  Fluid dense, ambient; // ambient.rho == 0: void (free surface, nothing above)
   std::vector<Box> dense_regions;
   std::vector<Circle> dense_circles;
   EffectSet effects;
@@ -51,6 +54,7 @@ struct Scene {
   PetscReal H = 0, gprime = 0, t0 = 0, column_width = 0, T_scale = 0;
 
   bool Void() const { return ambient.rho == 0; }
+  bool PeriodicX() const { return bc[Left] == Bc::Periodic; }
   bool TwoPhase() const { return effects.Has("interface") || effects.Has("diffusion"); }
   // Dense fraction (0 or 1) at a point: inside any dense region.
   bool InDense(PetscReal x, PetscReal y) const;

@@ -138,6 +138,13 @@ PetscErrorCode LesMethod::SetUp(const Scene &scene) {
                  "option -bc_%s %s: method les provides wall, slip and outflow (an open free surface is the "
                  "interface with a light ambient fluid, e.g. air)",
                  SideName(k), BcName(scene.bc[k]));
+  DcCheckInput(!scene.PeriodicX(),
+               "option -bc_left periodic: method les provides wall, slip and outflow boundaries (periodic: "
+               "method sph only, yet)");
+  DcCheckInput(
+      scene.gravity_x == 0,
+      "option -gravity_x %.6g: method les has gravity along -y only (yet); -gravity_x is method sph's",
+      (double)scene.gravity_x);
   DcCheckInput(!scene.Void(),
                "option -ambient_rho 0 (void): method les needs a real ambient fluid (e.g. air, "
                "-ambient_rho 1.2)");

@@ -17,10 +17,12 @@ struct Context {
   const NeighbourList *nl = nullptr;
   std::vector<double> rho0, mass, mu; // per particle (owned and ghosts), from phase and kind
   double V = 0, eta2 = 0, dx = 0, rho_ref = 0;
+  double gx = 0;       // the body force along +x (-gravity_x), in full on every fluid particle
+  double beta_max = 6; // the cap of Morris et al.'s wall velocity factor (-sph_wall_beta_max)
   bool wall[4] = {false, false, false, false}, noslip[4] = {false, false, false, false};
 };
 
-// eq. 1: the body force per unit mass on a fluid particle, -g (1 - rho_ref / rho0_a) in y.
+// eq. 1: the body force per unit mass on a fluid particle, -g (1 - rho_ref / rho0_a) in y (and gx in x).
 double GravityAcceleration(const Context &c, PetscInt a);
 PetscErrorCode GravityPredict(const Context &c, double dt, std::vector<double> &us, std::vector<double> &vs);
 

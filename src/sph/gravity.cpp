@@ -5,7 +5,7 @@
 // buoyancy g (rho_a - rho_ref) / rho_a, which for the saltwater ratio 1012 / 998 is 1.4 % of g, instead of
 // the difference of two nearly equal terms (g and the gradient of the full hydrostatic pressure). This is
 // what lets dcflow run the real density ratio the paper had to enlarge (-sph_buoyancy full keeps the paper's
-// form).
+// form). A body force along x (-gravity_x) acts in full: the hydrostatic split is the y part's only.
 #include "common/log.hpp"
 #include "sph/forces.hpp"
 
@@ -21,8 +21,12 @@ PetscErrorCode GravityPredict(const Context &c, double dt, std::vector<double> &
   PetscCall(LogEvent("Gravity", &ev));
   PetscCall(PetscLogEventBegin(ev, 0, 0, 0, 0));
   const Particles &P = *c.P;
+  const bool gy = c.scene->gravity != 0;
   for (PetscInt a = 0; a < P.n_own; ++a)
-    if (P.kind[a] == FluidParticle) vs[a] += dt * GravityAcceleration(c, a);
+    if (P.kind[a] == FluidParticle) {
+      if (gy) vs[a] += dt * GravityAcceleration(c, a);
+      us[a] += dt * c.gx;
+    }
   PetscCall(PetscLogEventEnd(ev, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

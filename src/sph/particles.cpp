@@ -126,6 +126,13 @@ PetscErrorCode Particles::Migrate(bool *ok, std::string *what) {
   PetscCall(LogEvent("Migrate", &ev));
   PetscCall(PetscLogEventBegin(ev, 0, 0, 0, 0));
   *ok = true;
+  if (period > 0)
+    for (PetscInt a = 0; a < n_own; ++a) {
+      if (x[a] < box_x0p)
+        x[a] += period;
+      else if (x[a] >= box_x0p + period)
+        x[a] -= period;
+    }
   // A particle outside the cell DM would be dropped by the migration: say which and where instead.
   double out[3] = {0, 0, 0}, gout[3];
   for (PetscInt a = 0; a < n_own; ++a)
@@ -188,13 +195,14 @@ PetscErrorCode Particles::BuildHalo(double radius) {
   for (PetscInt a = 0; a < n_own; ++a)
     b[0] = std::min(b[0], x[a]), b[1] = std::min(b[1], y[a]), b[2] = std::max(b[2], x[a]),
     b[3] = std::max(b[3], y[a]);
-  PetscCall(halo_.Build(comm, b, radius, n_own, x.data(), y.data()));
+  PetscCall(halo_.Build(comm, b, radius, n_own, x.data(), y.data(), period));
   n_all = n_own + halo_.NumGhosts();
   for (auto *f : Reals()) f->resize(n_all);
   for (auto *f : Ints()) f->resize(n_all);
   PetscCall(PetscLogEventEnd(ev, 0, 0, 0, 0));
   for (auto *f : Reals()) PetscCall(Refresh(*f));
   for (auto *f : Ints()) PetscCall(RefreshInt(*f));
+  for (PetscInt k = 0; period > 0 && k < n_all - n_own; ++k) x[n_own + k] += halo_.Shift(k);
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -211,6 +219,13 @@ PetscErrorCode Particles::Refresh(std::vector<double> &f, std::vector<double> &g
   for (PetscInt a = 0; a < n_own; ++a) o[2 * a] = f[a], o[2 * a + 1] = g[a];
   PetscCall(halo_.Bcast(o.data(), gh.data(), 2));
   for (PetscInt k = 0; k < n_all - n_own; ++k) f[n_own + k] = gh[2 * k], g[n_own + k] = gh[2 * k + 1];
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode Particles::RefreshPositions(std::vector<double> &px, std::vector<double> &py) const {
+  PetscFunctionBeginUser;
+  PetscCall(Refresh(px, py));
+  for (PetscInt k = 0; period > 0 && k < n_all - n_own; ++k) px[n_own + k] += halo_.Shift(k);
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -48,6 +48,8 @@ public:
   PetscErrorCode Refresh(std::vector<double> &f) const;
   PetscErrorCode Refresh(std::vector<double> &f, std::vector<double> &g) const; // two at once
   PetscErrorCode RefreshInt(std::vector<PetscInt> &f) const;
+  // Positions (x, y) to the ghost slots, with a ghost's periodic shift added to its x.
+  PetscErrorCode RefreshPositions(std::vector<double> &x, std::vector<double> &y) const;
   // Whether x lies in this rank's columns of cells (to place the initial particles near their owner).
   bool InMyColumns(double xp) const {
     const PetscInt i = (PetscInt)std::floor((xp - box.x0) / wx_);
@@ -64,6 +66,10 @@ public:
   std::vector<PetscInt> phase, kind, gid;
   std::vector<PetscInt> row; // global row of the PPE matrix: row_offset + owned index, sent to ghosts
   ParticleBox box{};
+  // Periodic in x with this period (0: not): Migrate() first wraps the owned x into [box_x0p, box_x0p +
+  // period) and the halo sends the particles near one end to the other, shifted. Between two migrations an
+  // owned x may drift past an end by less than half the neighbour skin; its ghosts stay consistent with it.
+  double period = 0, box_x0p = 0;
   PetscInt migrations = 0;
 
 private:

@@ -89,8 +89,13 @@ PetscErrorCode Ppe::Assemble(const Particles &P, const PpeSystem &s) {
   PetscCall(PetscLogEventBegin(ev_asm_, 0, 0, 0, 0));
   const PetscInt n = P.n_own;
   std::vector<PetscInt> dnz(n, 1), onz(n, 0);
+  // A column is in the diagonal block when its row is this rank's: every owned particle, and a periodic ghost
+  // of one (the halo sends a particle near one end of a periodic box to its own rank, shifted).
   for (PetscInt a = 0; a < n; ++a)
-    for (PetscInt k = s.offset[a]; k < s.offset[a + 1]; ++k) ++(s.col[k] < n ? dnz[a] : onz[a]);
+    for (PetscInt k = s.offset[a]; k < s.offset[a + 1]; ++k) {
+      const PetscInt r = P.row[s.col[k]] - P.row_offset;
+      ++(r >= 0 && r < n ? dnz[a] : onz[a]);
+    }
   PetscCall(MatDestroy(&A_));
   PetscCall(MatCreate(P.comm, &A_));
   PetscCall(MatSetSizes(A_, n, n, PETSC_DETERMINE, PETSC_DETERMINE));

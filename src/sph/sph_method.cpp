@@ -56,11 +56,12 @@ private:
             fs_thresh_ = 1.5;
   PetscReal shift_ = 2.0, lapcorr_limit_ = 0.5;
   PetscInt kernel_ = 0, grad_ = 1, buoyancy_ = 0, search_every_ = 20, layers_ = 3, wallp_ = 1;
-  PetscBool check_nbrs_ = PETSC_FALSE, correct_ = PETSC_TRUE, lapcorr_ = PETSC_FALSE;
+  PetscBool check_nbrs_ = PETSC_FALSE, correct_ = PETSC_TRUE, lapcorr_ = PETSC_FALSE, relevel_ = PETSC_FALSE,
+            relevel_set_ = PETSC_FALSE;
   // Set-up.
   const Scene *scene_ = nullptr;
   std::vector<std::string> effects_;
-  bool viscosity_ = false, gravity_ = false, free_surface_ = false;
+  bool viscosity_ = false, gravity_ = false, free_surface_ = false, periodic_ = false;
   double ex_ = 0, ey_ = 0, h_ = 0;
   PetscInt nx_ = 0, ny_ = 0; // the lattice: particle columns and rows in the box
   PetscInt n_fluid_ = 0, n_wall_ = 0;
@@ -104,8 +105,8 @@ private:
     const bool bx = (ctx_.wall[Left] && xs_[b] < 0) || (ctx_.wall[Right] && xs_[b] > sc.lx),
                by = (ctx_.wall[Bottom] && ys_[b] < 0) || (ctx_.wall[Top] && ys_[b] > sc.ly);
     const double dxw = xs_[b] - xs_[a], dyw = ys_[b] - ys_[a];
-    const double fy = gravity_ ? GravityAcceleration(ctx_, a) : 0.0;
-    return ctx_.rho0[a] * ((bx ? dxw * us_[a] : 0.0) / dt + (by ? dyw * vs_[a] / dt : dyw * fy));
+    const double fy = gravity_ ? GravityAcceleration(ctx_, a) : 0.0, fx = periodic_ ? 0.0 : ctx_.gx;
+    return ctx_.rho0[a] * ((bx ? dxw * us_[a] / dt : dxw * fx) + (by ? dyw * vs_[a] / dt : dyw * fy));
   }
   // A closed box under Neumann walls (no Dirichlet row): the mean fluid pressure, kept at its start value.
   double p_level_ = 0;
@@ -115,8 +116,8 @@ private:
 PetscErrorCode SphMethod::SetFromOptions() {
   PetscFunctionBeginUser;
   for (const char *o :
-       {"-sph_dx", "-sph_h_factor", "-sph_shift", "-sph_cfl", "-sph_cfl_max", "-sph_dt_growth", "-sph_skin",
-        "-sph_free_surface", "-sph_laplacian_correction_limit"})
+       {"-sph_dx", "-sph_h_factor", "-sph_wall_beta_max", "-sph_shift", "-sph_cfl", "-sph_cfl_max",
+        "-sph_dt_growth", "-sph_skin", "-sph_free_surface", "-sph_laplacian_correction_limit"})
     PetscCall(OptionCheckReal(o));
   for (const char *o : {"-sph_search_every", "-sph_wall_layers"}) PetscCall(OptionCheckInt(o));
   PetscOptionsBegin(PETSC_COMM_WORLD, NULL, "ISPH method (-method sph; petsc_options/methods/sph*.opts)",
@@ -181,6 +182,19 @@ PetscErrorCode SphMethod::SetFromOptions() {
                        "Particle shifting coefficient A of D = A h |u| dt (Lind et al. 2012: 2); 0 = off, "
                        "the paper's",
                        "", shift_, &shift_, NULL));
+  PetscCall(
+      PetscOptionsBool("-sph_pressure_level",
+                       "In a closed box (no free surface) keep the mean fluid pressure at its start "
+                       "value after every solve (the level is free there and drifts otherwise; default: "
+                       "on without gravity along y, off with it, where the mean follows the slumping "
+                       "column's hydrostatic pressure and the outer wall layers carry it)",
+                       "", relevel_, &relevel_, &relevel_set_));
+  PetscCall(
+      PetscOptionsReal("-sph_wall_beta_max",
+                       "No-slip walls: the cap of the wall velocity factor beta = 1 + d_b / d_a (6: none "
+                       "on the lattice of three layers; Morris et al. 1997's 1.5 lets the first fluid row "
+                       "slip, a Poiseuille flow 4 %% too fast)",
+                       "", ctx_.beta_max, &ctx_.beta_max, NULL));
   PetscCall(PetscOptionsInt("-sph_wall_layers", "Layers of wall particles (paper: 3)", "", layers_, &layers_,
                             NULL));
   PetscOptionsEnd();
@@ -197,6 +211,7 @@ PetscErrorCode SphMethod::SetFromOptions() {
   PetscCall(OptionRequireNonNegative("-sph_shift", shift_));
   DcCheckInput(lapcorr_limit_ >= 0 && lapcorr_limit_ <= 1,
                "option -sph_laplacian_correction_limit: %.6g must be in [0, 1]", (double)lapcorr_limit_);
+  DcCheckInput(ctx_.beta_max >= 1, "option -sph_wall_beta_max: %.6g must be >= 1", ctx_.beta_max);
   DcCheckInput(layers_ >= 1 && layers_ <= 6, "option -sph_wall_layers: %d must be in [1, 6]", (int)layers_);
   PetscCall(ppe_.SetFromOptions());
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -228,17 +243,35 @@ PetscErrorCode SphMethod::SetUp(const Scene &scene) {
   PetscFunctionBeginUser;
   scene_ = &scene;
   for (int k = 0; k < 4; ++k)
-    DcCheckInput(scene.bc[k] != Bc::Outflow,
-                 "option -bc_%s outflow: method sph provides wall, slip and open (free surface) boundaries",
-                 SideName(k));
+    DcCheckInput(
+        scene.bc[k] != Bc::Outflow,
+        "option -bc_%s outflow: method sph provides wall, slip and open (free surface) boundaries, and "
+        "periodic ones left and right",
+        SideName(k));
   for (int k = 0; k < 3; ++k)
     DcCheckInput(scene.bc[k] != Bc::Open, "option -bc_%s open: method sph has a free surface on the top only",
                  SideName(k));
+  periodic_ = scene.PeriodicX();
+  if (periodic_) {
+    PetscMPIInt size;
+    PetscCallMPI(MPI_Comm_size(PETSC_COMM_WORLD, &size));
+    // DMSwarmMigrate reaches the neighbouring ranks of the cell DMDA only, and that DMDA is not periodic: the
+    // last rank's particles that wrap to x = 0 reach rank 0 only when it is a neighbour.
+    DcCheckInput(size <= 2,
+                 "option -bc_left periodic: method sph runs periodic boundaries on 1 or 2 ranks "
+                 "(yet); this run has %d",
+                 (int)size);
+  }
   DcCheckInput(scene.initial_flow == Scene::InitialFlow::None || !scene.Void(),
                "option -initial_flow: needs a fluid-filled box (-ambient_rho > 0)");
   for (const char *e : {"gravity", "viscosity", "interface"})
     if (scene.effects.Has(e)) effects_.push_back(e);
   gravity_ = scene.effects.Has("gravity") && scene.gravity != 0;
+  ctx_.gx = scene.effects.Has("gravity") ? scene.gravity_x : 0.0;
+  // Kept at 0 in a closed box without gravity along y: with the mean held at its start value there, the lock
+  // exchange (dummy walls, Colagrossi's gradient) blew up at t = 1.6 s (its mean p' falls as the column
+  // slumps).
+  if (!relevel_set_) relevel_ = gravity_ ? PETSC_FALSE : PETSC_TRUE;
   viscosity_ = scene.effects.Has("viscosity");
   free_surface_ = scene.Void() || scene.bc[Top] == Bc::Open;
   // The lattice: as close to dx as divides the box.
@@ -299,6 +332,14 @@ PetscErrorCode SphMethod::SetUp(const Scene &scene) {
     }
   const double top = scene.bc[Top] == Bc::Open ? 2 * scene.ly + (L + 1) * ey_ : scene.ly + (L + 1) * ey_;
   P_.box = {-(L + 1) * ex_, -(L + 1) * ey_, scene.lx + (L + 1) * ex_, top};
+  if (periodic_) {
+    P_.period = scene.lx, P_.box_x0p = 0;
+    DcCheckInput(
+        scene.lx > 2 * Radius(),
+        "option -domain_lx %.6g: a periodic box must be longer than twice the neighbour search radius "
+        "%.4g m (-sph_dx %.6g)",
+        (double)scene.lx, 2 * Radius(), (double)dx_);
+  }
   std::vector<double> all_x(seeds.size());
   for (size_t k = 0; k < seeds.size(); ++k) all_x[k] = seeds[k].x;
   PetscCall(P_.Create(PETSC_COMM_WORLD, P_.box, Radius(), all_x));
@@ -378,7 +419,10 @@ PetscErrorCode SphMethod::Rebuild(bool *ok, std::string *what) {
     for (PetscInt a = 0; a < P_.n_all; ++a)
       if (P_.kind[a] != FluidParticle) {
         ij[a] = {(PetscInt)std::lround(P_.x[a] / ex_ - 0.5), (PetscInt)std::lround(P_.y[a] / ey_ - 0.5)};
-        at[key(ij[a].first, ij[a].second)] = a;
+        // A periodic ghost lies up to the search radius beyond the ends: outside the key's range, and never a
+        // partner (partners share their column).
+        if (ij[a].first < -layers_ - 1 || ij[a].first > nx + layers_) continue;
+        at.emplace(key(ij[a].first, ij[a].second), a);
       }
     partner_.assign(P_.n_all, -1);
     for (PetscInt a = 0; a < P_.n_own; ++a) {
@@ -416,7 +460,7 @@ PetscErrorCode SphMethod::StableDt(DtLimit *lim) {
   for (PetscInt a = 0; a < P_.n_own; ++a)
     if (P_.kind[a] == FluidParticle) {
       loc[0] = std::max(loc[0], std::sqrt(P_.u[a] * P_.u[a] + P_.v[a] * P_.v[a]));
-      loc[1] = std::max(loc[1], std::fabs(gravity_ ? GravityAcceleration(ctx_, a) : 0.0));
+      loc[1] = std::max(loc[1], std::hypot(gravity_ ? GravityAcceleration(ctx_, a) : 0.0, ctx_.gx));
     }
   PetscCallMPI(MPI_Allreduce(loc, g, 2, MPI_DOUBLE, MPI_MAX, P_.comm));
   // The speed of a gravity wave sqrt(g' H) bounds what the flow reaches within a step from rest.
@@ -478,7 +522,7 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
       const bool fl = P_.kind[a] == FluidParticle;
       us_[a] = fl ? P_.u[a] : 0.0, vs_[a] = fl ? P_.v[a] : 0.0;
     }
-    if (gravity_) PetscCall(GravityPredict(ctx_, dt, us_, vs_));
+    if (gravity_ || ctx_.gx != 0) PetscCall(GravityPredict(ctx_, dt, us_, vs_));
     if (viscosity_) {
       PetscCall(P_.Refresh(us_, vs_));
       PetscCall(ViscosityPredict(ctx_, dt, us_, vs_));
@@ -495,7 +539,7 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
   }
   const PetscInt N = P_.n_all, n = P_.n_own; // after any rebuild
   PetscCall(P_.Refresh(us_, vs_));
-  PetscCall(P_.Refresh(xs_, ys_));
+  PetscCall(P_.RefreshPositions(xs_, ys_));
   if (check_nbrs_) PetscCall(CheckNeighbours());
 
   // 2. Continuity (eq. 5) and the free surface, at x~; the pair geometry is kept for steps 3 and 4.
@@ -720,15 +764,15 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
     res->ok = false, res->what = what;
     PetscFunctionReturn(PETSC_SUCCESS);
   }
-  if (sys_.singular || pinned) {
+  if (sys_.singular || pinned || (relevel_ && !free_surface_)) {
     // A closed box fixes the pressure up to a constant, which the forms with p_a + p_b feel: keep the mean
-    // fluid pressure at its hydrostatic value at the start.
-    auto levelled = [&](PetscInt a) {
-      return sys_.dirichlet[a] == RowSolved || (pinned && P_.kind[a] == FluidParticle);
-    };
+    // fluid pressure at its hydrostatic value at the start. With dummy walls the outer layers hold the level
+    // from one step to the next, and it drifts with the net compression of each step (2e-3 Pa in a Poiseuille
+    // channel after 1 s, where it is p / (rho dx) = 0.04 m/s^2 against the drive of 1e-4: the flow stalled).
+    auto levelled = [&](PetscInt a) { return sys_.dirichlet[a] == RowSolved || P_.kind[a] == FluidParticle; };
     double loc[2] = {0, 0}, sum[2];
     for (PetscInt a = 0; a < n; ++a)
-      if (levelled(a)) loc[0] += pn_[a], loc[1] += 1;
+      if (P_.kind[a] == FluidParticle) loc[0] += pn_[a], loc[1] += 1;
     PetscCallMPI(MPI_Allreduce(loc, sum, 2, MPI_DOUBLE, MPI_SUM, P_.comm));
     const double shift = p_level_ - sum[0] / std::max(1.0, sum[1]);
     for (PetscInt a = 0; a < n; ++a)
@@ -839,7 +883,7 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
   crossings_ += gcross, n_surface_ = gsurf, rho_err_ = glob[1], ppe_res_ = residual, acc_max_ = glob[3];
   for (PetscInt a = 0; a < n; ++a)
     P_.x[a] = xn_[a], P_.y[a] = yn_[a], P_.u[a] = un_[a], P_.v[a] = vn_[a], P_.p[a] = pn_[a];
-  PetscCall(P_.Refresh(P_.x, P_.y));
+  PetscCall(P_.RefreshPositions(P_.x, P_.y));
   PetscCall(P_.Refresh(P_.u, P_.v));
   PetscCall(P_.Refresh(P_.p));
   ++since_build_, dt_prev_ = dt;

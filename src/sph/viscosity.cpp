@@ -3,10 +3,13 @@
 //   (div tau / rho)_a = sum_b m_b (mu_a + mu_b) u_ab / (rho_a rho_b (r_ab^2 + eta^2)) x_ab . grad_a W_ab,
 //
 // eta^2 = 0.01 h^2. Wall particles of a no-slip wall carry the fluid particle's velocity mirrored through the
-// wall line (Morris et al. 1997, eq. 31): u_ab = beta u_a with beta = min(1.5, 1 + d_b / d_a), d the
+// wall line (Morris et al. 1997, eq. 31): u_ab = beta u_a with beta = min(beta_max, 1 + d_b / d_a), d the
 // distances to the wall line, so the no-slip condition holds on the line itself, not on the first wall layer.
-// A slip wall exerts no shear (its particles are left out of this sum). Stable for dt <= 0.125 h^2 / nu (the
-// dt rule).
+// Morris et al. cap beta at 1.5, which already binds for the first fluid row against the first wall layer
+// (1 + 1): the wall then sits 0.17 dx behind its line, and a Poiseuille flow at L / dx = 20 ran 4 % too fast.
+// The default cap 6 binds nowhere on the lattice of three layers (0.06 % there); the floor d_a >= 0.1 dx
+// keeps a particle that nears the wall from an unbounded factor. A slip wall exerts no shear (its particles
+// are left out of this sum). Stable for dt <= 0.125 h^2 / nu (the dt rule).
 #include "common/log.hpp"
 #include "sph/forces.hpp"
 #include <algorithm>
@@ -57,7 +60,7 @@ PetscErrorCode ViscosityPredict(const Context &c, double dt, std::vector<double>
         if (!c.noslip[side]) continue;
         const double da = std::max(WallDistance(*c.scene, side, P.x[a], P.y[a]), 0.1 * c.dx),
                      db = -WallDistance(*c.scene, side, P.x[b], P.y[b]);
-        const double beta = std::min(1.5, 1.0 + std::max(db, 0.0) / da);
+        const double beta = std::min(c.beta_max, 1.0 + std::max(db, 0.0) / da);
         uab = beta * us[a], vab = beta * vs[a], mub = c.mu[a];
       }
       const double f =

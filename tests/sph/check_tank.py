@@ -14,11 +14,11 @@ and the bar is a regression guard on the pressure level: a gradient with the wro
 front-based tests do not see it. With the Neumann walls, the corrected gradient and the corrected Laplacian the
 tank is a discrete rest state, and the bars are the issue's: 1 % and a speed bound.
 """
-import glob, os, sys
-import h5py, numpy as np
+import os, sys
+import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
-from dctest import check_args, check_parser, fail, ok, read_diag, run  # noqa: E402  (the harness's launcher)
+from dctest import check_args, check_parser, fail, ok, particle_snapshots, read_diag, run  # noqa: E402  (the harness's launcher)
 
 ap = check_parser(__doc__)
 ap.add_argument("--depth", type=float, required=True)
@@ -33,11 +33,7 @@ lo, hi = (float(x) for x in a.band.split(","))
 
 run(a.dcflow, a.mpiexec, a.n, a.out, opts)
 ratios = []
-for fn in sorted(glob.glob(os.path.join(a.out, "snap_*.h5"))):
-    with h5py.File(fn, "r") as f:
-        t = float(f.attrs["time"])
-        g = f["particles"]
-        y, p, kind = (np.asarray(g[k]).ravel() for k in ("y", "p", "kind"))
+for t, (y, p, kind) in particle_snapshots(a.out, ("y", "p", "kind")):
     fluid = kind == 0
     dx = a.dx
     low = fluid & (y < 0.5 * dx + 0.5 * dx)  # the lowest row, its particles at y = dx/2 initially

@@ -12,6 +12,19 @@ cli_error(sph_ksp_unused 2 "option -ppe_ksp_type was not used" ${SPH_LOCK} -sph_
 cli_error(sph_lapcorr_limit 1 "option -sph_laplacian_correction_limit: 2 must be in \\[0, 1\\]" ${SPH_LOCK}
           -sph_laplacian_correction_limit 2)
 cli_error(sph_spacing 1 "more than 5 % apart" ${SPH_LOCK} -sph_dx 0.09)
+set(SPH_POIS -options_file ${OPTS}/scenes/poiseuille.opts -options_file ${OPTS}/methods/sph.opts -sph_dx 5e-5)
+cli_error(periodic_one_side 1 "options -bc_left periodic and -bc_right wall: periodic needs both sides periodic"
+          ${SPH_POIS} -bc_right wall)
+cli_error(periodic_bottom 1 "option -bc_bottom periodic: only the left and right sides can be periodic" ${SPH_POIS}
+          -bc_bottom periodic)
+cli_error(periodic_les 1 "option -bc_left periodic: method les provides wall, slip and outflow" ${SPH_POIS}
+          -method les)
+cli_error(periodic_short 1 "option -domain_lx 0.0002: a periodic box must be longer than twice the neighbour"
+          ${SPH_POIS} -domain_lx 2e-4)
+cli_error(gravity_none 1 "options -gravity 0 and -gravity_x 0: effect gravity needs a body force" ${SPH_POIS}
+          -gravity_x 0)
+cli_error(gravity_x_unlisted 1 "belongs to effect 'gravity', which -effects does not list" ${SPH_POIS} -effects viscosity)
+cli_error(sph_beta_max 1 "option -sph_wall_beta_max: 0.5 must be >= 1" ${SPH_POIS} -sph_wall_beta_max 0.5)
 
 # --- verification: the two PPE solvers of eq. 7 agree on the same particles (a hydrostatic tank, void above) --
 dcflow_test(verification_sph_ppe "verification;mpi2" ${DCFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sph/check_ppe.py
@@ -37,6 +50,24 @@ dcflow_test(verification_sph_tank_rest "verification;mpi2" ${DCFLOW_PYTHON}
             -n 2 --depth 0.2 --dx 0.005 --band 0.99,1.01 --umax 2e-3 -- -options_file
             ${OPTS}/scenes/hydrostatic_tank.opts -options_file ${OPTS}/methods/sph.opts -options_file
             ${OPTS}/methods/sph_free_surface.opts -t_end 2 -output_every 0.1)
+# Plane Poiseuille start-up flow (scenes/poiseuille.opts: Morris, Fox & Zhu 1997, section 5.1: plates L = 1 mm
+# apart, nu = 1e-6, F = 1e-4 m/s^2, Re = 0.0125, periodic in x) against the series solution, L / dx = 20, 2 ranks,
+# the viscous step limit (1 894 steps to t = 1 s). Largest error over the particles relative to F L^2 / (8 nu):
+# at steady state <= 2 % (the issue's bar; measured 0.06 %), at every snapshot of the start-up from t = 0.02 s
+# (Morris et al.'s Fig. 3 times among them) <= 1 % (measured 0.10 %). With Morris et al.'s wall factor cap 1.5
+# (-sph_wall_beta_max 1.5) it fails at 3.96 %; without the closed box's pressure level (-sph_pressure_level 0) at
+# 9.0 % (the level drifts and the Colagrossi gradient, p_a + p_b, turns it into a drag).
+dcflow_test(verification_sph_poiseuille "verification;mpi2" ${DCFLOW_PYTHON}
+            ${CMAKE_CURRENT_SOURCE_DIR}/sph/check_poiseuille.py ${DCFLOW} "${MPIRUN_STR}"
+            ${CMAKE_CURRENT_BINARY_DIR}/sph_pois -n 2 --steady-tol 0.02 --transient-tol 0.01 -- ${SPH_POIS}
+            -output_every 0.0225)
+# The same at Re = 1 (F = 8e-3 m/s^2, u_max 1 mm/s) to t = 2 s: the particles cross the periodic ends 2.5 times on
+# average, through the halo's shifted ghosts and the wrap at each migration, and the profile stays within 2 %
+# (measured 0.70 % steady, 1.05 % worst during the start-up).
+dcflow_test(verification_sph_poiseuille_re1 "verification;mpi2" ${DCFLOW_PYTHON}
+            ${CMAKE_CURRENT_SOURCE_DIR}/sph/check_poiseuille.py ${DCFLOW} "${MPIRUN_STR}"
+            ${CMAKE_CURRENT_BINARY_DIR}/sph_pois_re1 -n 2 --steady-tol 0.02 --transient-tol 0.02 --wrap 2 --
+            ${SPH_POIS} -gravity_x 8e-3 -t_end 2 -output_every 0.05)
 # Neighbour lists rebuilt every 20 steps with a skin never miss a pair inside the support (brute force each step).
 dcflow_test(verification_sph_neighbours "verification;mpi2" ${DCTEST} run --dcflow ${DCFLOW}
             --mpiexec "${MPIRUN_STR}" -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/sph_nbr
@@ -64,6 +95,10 @@ dcflow_test(validation_dam_break_sph "validation;mpi2" ${DCFLOW_PYTHON}
 # --- parallel and restart --------------------------------------------------------------------------------------
 dcflow_test(mpi2_sph_ranks mpi2 ${DCTEST} ranks --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" --rtol 1e-6
             --out ${CMAKE_CURRENT_BINARY_DIR}/sph_ranks -- ${SPH_DAM} -sph_dx 0.004 -t_end 0.04)
+# Periodic boundaries on 1 and 2 ranks (Re = 1 Poiseuille, 0.5 s: the particles cross the ends): the same
+# kinetic energy history to solver tolerance (measured 2e-9).
+dcflow_test(mpi2_sph_periodic_ranks mpi2 ${DCTEST} ranks --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" --rtol 1e-6
+            --out ${CMAKE_CURRENT_BINARY_DIR}/sph_periodic_ranks -- ${SPH_POIS} -gravity_x 8e-3 -t_end 0.5)
 # Any ppe_ solver survives the re-partitions: GAMG on 2 ranks through 18 migrations that change the local sizes
 # (before the fix the second migration ended the run: "Cannot change local size of Amat after use"), and with a
 # hierarchy of the real matrices: 13 CG iterations at most (41, mean 27, when it kept the set-up placeholder's).
