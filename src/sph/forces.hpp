@@ -7,6 +7,8 @@
 #include "sph/kernel.hpp"
 #include "sph/neighbours.hpp"
 #include "sph/particles.hpp"
+#include <algorithm>
+#include <cmath>
 
 namespace dcflow::sph {
 
@@ -20,9 +22,18 @@ struct Context {
   double gx = 0;       // the body force along +x (-gravity_x), in full on every fluid particle
   double beta_max = 6; // the cap of Morris et al.'s wall velocity factor (-sph_wall_beta_max)
   bool wall[4] = {false, false, false, false}, noslip[4] = {false, false, false, false};
+  // -sph_buoyancy stratified: the reference density as a function of height (bins of bg_dy from y = 0), the
+  // initial horizontal mean; empty otherwise (rho_ref at every height).
+  std::vector<double> rho_bg;
+  double bg_dy = 0;
+  double RhoRef(double y) const {
+    if (rho_bg.empty()) return rho_ref;
+    const long k = (long)std::floor(y / bg_dy);
+    return rho_bg[(size_t)std::clamp<long>(k, 0, (long)rho_bg.size() - 1)];
+  }
 };
 
-// eq. 1: the body force per unit mass on a fluid particle, -g (1 - rho_ref / rho0_a) in y (and gx in x).
+// eq. 1: the body force per unit mass on a fluid particle, -g (1 - rho_ref(y_a) / rho0_a) in y (and gx in x).
 double GravityAcceleration(const Context &c, PetscInt a);
 PetscErrorCode GravityPredict(const Context &c, double dt, std::vector<double> &us, std::vector<double> &vs);
 

@@ -33,7 +33,7 @@ using namespace sph;
 
 const char *const kernel_names[] = {"cubic", "wendland"};
 const char *const grad_names[] = {"difference", "colagrossi", "symmetric"}; // -sph_pressure_gradient
-const char *const buoyancy_names[] = {"reduced", "full"};
+const char *const buoyancy_names[] = {"reduced", "full", "stratified"};
 const char *const wall_names[] = {"neumann", "dummy"}; // -sph_wall_pressure (index 0 = neumann)
 
 class SphMethod : public Method {
@@ -153,10 +153,13 @@ PetscErrorCode SphMethod::SetFromOptions() {
       PetscOptionsReal("-sph_laplacian_correction_limit",
                        "Largest change of a row's couplings (relative to their sum) the correction may make",
                        "", lapcorr_limit_, &lapcorr_limit_, NULL));
-  PetscCall(PetscOptionsEList("-sph_buoyancy",
-                              "Gravity: reduced (the ambient's hydrostatic pressure removed from the PPE; "
-                              "default), full (the paper's: g on every particle)",
-                              "", buoyancy_names, 2, buoyancy_names[buoyancy_], &buoyancy_, NULL));
+  PetscCall(
+      PetscOptionsEList("-sph_buoyancy",
+                        "Gravity: reduced (the ambient's hydrostatic pressure removed from the PPE; "
+                        "default), full (the paper's: g on every particle), stratified (the initial "
+                        "horizontal-mean stratification's hydrostatic pressure removed: a layered rest is "
+                        "exact)",
+                        "", buoyancy_names, 3, buoyancy_names[buoyancy_], &buoyancy_, NULL));
   PetscCall(PetscOptionsReal("-sph_cfl", "Courant number of the adaptive time step, |u|max dt / h", "", cfl_,
                              &cfl_, NULL));
   PetscCall(PetscOptionsReal("-sph_cfl_max", "Courant number above which a step is a CFL blow-up (fixed -dt)",
@@ -231,11 +234,11 @@ double SphMethod::Hydrostatic(double x, double y) const {
   double sum = 0;
   for (int k = 0; k < n; ++k) {
     const double yy = y0 + (s.ly - y0) * (k + 0.5) / n, r = rho(yy);
-    if (r > 0) sum += (r - ctx_.rho_ref) * (s.ly - y0) / n;
+    if (r > 0) sum += (r - ctx_.RhoRef(yy)) * (s.ly - y0) / n;
   }
   // Below the floor / above the top: continue with the density at the boundary.
   const double rb = rho(y0 == 0 ? 1e-12 : s.ly - 1e-12);
-  if (rb > 0) sum += (rb - ctx_.rho_ref) * (y0 - y);
+  if (rb > 0) sum += (rb - ctx_.RhoRef(y0 == 0 ? 1e-12 : s.ly - 1e-12)) * (y0 - y);
   return s.gravity * sum;
 }
 
@@ -293,6 +296,21 @@ PetscErrorCode SphMethod::SetUp(const Scene &scene) {
   ctx_.scene = &scene, ctx_.P = &P_, ctx_.kernel = kernel_obj_.get(), ctx_.nl = &nl_;
   ctx_.V = ex_ * ey_, ctx_.eta2 = 0.01 * h_ * h_, ctx_.dx = ex_;
   ctx_.rho_ref = buoyancy_ == 0 && !scene.Void() ? scene.ambient.rho : 0.0;
+  if (buoyancy_ == 2) {
+    DcCheckInput(!scene.Void(), "option -sph_buoyancy stratified: needs an ambient fluid (-ambient_rho > 0)");
+    // The initial horizontal-mean density in bins of a quarter spacing, sampled on 8 points per spacing.
+    const PetscInt nb = 4 * ny_, nsx = 8 * nx_;
+    ctx_.bg_dy = scene.ly / nb;
+    ctx_.rho_bg.assign(nb, 0.0);
+    const bool two = scene.TwoPhase();
+    for (PetscInt k = 0; k < nb; ++k) {
+      double f = 0;
+      for (PetscInt i = 0; i < nsx; ++i)
+        f += two && scene.InDense((i + 0.5) * scene.lx / nsx, (k + 0.5) * ctx_.bg_dy) ? 1.0 : 0.0;
+      f /= nsx;
+      ctx_.rho_bg[k] = two ? f * scene.dense.rho + (1 - f) * scene.ambient.rho : scene.ambient.rho;
+    }
+  }
   PetscCall(LogEvent("NbrSearch", &ev_nbr_));
   PetscCall(LogEvent("Continuity", &ev_cont_));
   PetscCall(LogEvent("PressureGrad", &ev_grad_));
@@ -615,7 +633,8 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
     if (sys_.dirichlet[a] == RowGiven) {
       const PetscInt q = partner_[a];
       sys_.fixed[a] =
-          P_.p[q] + (gravity_ ? scene_->gravity * (ctx_.rho0[a] - ctx_.rho_ref) * (P_.y[q] - P_.y[a]) : 0.0);
+          P_.p[q] +
+          (gravity_ ? scene_->gravity * (ctx_.rho0[a] - ctx_.RhoRef(P_.y[a])) * (P_.y[q] - P_.y[a]) : 0.0);
     }
   // A closed box under Neumann walls has no Dirichlet row: the pressure is fixed up to a constant. One
   // particle (the lowest id) is pinned at 0 and the right-hand side made consistent, which keeps the system

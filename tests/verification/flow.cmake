@@ -24,3 +24,12 @@ dcflow_test(verification_rest_salt "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_D
 dcflow_test(verification_rest_air "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_DIR}/check_rest.py
             ${DCFLOW} "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/rest_air -n 2 -- ${REST}
             -dense_rho 1000 -dense_nu 1e-6 -ambient_rho 1.2 -ambient_nu 1.5e-5 -t_end 1)
+
+# Internal seiche (petsc_options/scenes/internal_seiche.opts): two 0.1 m layers, 1012 under 998, released from a
+# 5 mm step in the interface; the period of the dense fluid's centre-of-mass swing against the linear theory of
+# two layers under a rigid lid (Lamb 1932, art. 231: T = 10.59 s), within 5 %. 80 x 40 cells, 2 ranks, 27 s
+# (two and a half periods): measured +1.9 %, the swing undamped. With the buoyancy halved in src/les/gravity.cpp it
+# fails at +43.9 % (T ~ 1 / sqrt(g')): the flat rest above cannot see a wrong buoyancy, this does. ~3 s.
+dcflow_test(verification_seiche_les "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_DIR}/check_seiche.py ${DCFLOW}
+            "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/seiche_les -n 2 --tol 0.05 --
+            -options_file ${OPTS}/scenes/internal_seiche.opts -method les -les_nx 80 -les_ny 40 -output_every 0.25)
