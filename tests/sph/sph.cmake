@@ -114,6 +114,11 @@ dcflow_test(mpi2_sph_ppe_icc mpi2 ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${
 dcflow_test(restart_sph_n2 "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 2
             --steps 30 --rtol 0 --out ${CMAKE_CURRENT_BINARY_DIR}/restart_sph -- ${SPH_DAM} -sph_dx 0.004
             -sph_search_every 1)
+# The same with periodic ends (a Poiseuille start-up driven at 0.08 m/s^2: the fluid next to x = lx crosses it
+# within the 80 steps).
+dcflow_test(restart_sph_periodic "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}"
+            -n 2 --steps 40 --rtol 0 --out ${CMAKE_CURRENT_BINARY_DIR}/restart_sph_periodic -- ${SPH_POIS}
+            -gravity_x 0.08 -sph_search_every 1)
 dcflow_test(restart_sph_2to1 "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 2
             --n2 1 --steps 30 --rtol 1e-6 --out ${CMAKE_CURRENT_BINARY_DIR}/restart_sph21 -- ${SPH_DAM}
             -sph_dx 0.004)
