@@ -556,12 +556,15 @@ PetscErrorCode Run::Main(int *exit_code) {
   if (!rank_ && csv_) std::fclose(csv_), csv_ = nullptr;
   double fr = FitFroude(history_, scene_, opt_.fit);
   PetscCall(Summary(EXIT_DONE, "reached t_end"));
-  PetscCall(
-      PetscPrintf(comm_,
-                  "dcflow: done: %lld steps, t = %.6g s, front %.4g m (x/H %.4g), Fr %.4g, wall %.3g s; "
-                  "%s\n",
-                  (long long)step_, (double)t_, (double)diag_.front_x, (double)(diag_.front_x / scene_.H), fr,
-                  Wall(), Path("summary.json").c_str()));
+  // The front and its Froude number where the scene has them (a density current; a dam break has no Froude
+  // fit, a channel or a single fluid no front).
+  char front[128] = "", froude[32] = "";
+  if (!std::isnan(fr)) PetscCall(PetscSNPrintf(froude, sizeof froude, ", Fr %.4g", fr));
+  if (scene_.TwoPhase())
+    PetscCall(PetscSNPrintf(front, sizeof front, ", front %.4g m (x/H %.4g)%s", (double)diag_.front_x,
+                            (double)(diag_.front_x / scene_.H), froude));
+  PetscCall(PetscPrintf(comm_, "dcflow: done: %lld steps, t = %.6g s%s, wall %.3g s; %s\n", (long long)step_,
+                        (double)t_, front, Wall(), Path("summary.json").c_str()));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
