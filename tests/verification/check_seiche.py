@@ -64,6 +64,9 @@ print(f"centre of mass swing {np.ptp(xc):.3e} m over {len(ts)} snapshots; crossi
 if len(cross) < 3:
     fail(f"only {len(cross)} crossings of the mean: no seiche (or the run is too short)")
 T = 2 * float(np.mean(np.diff(cross)))
+# The damping: the largest swing of the last period against that of the first (printed, not checked).
+first, last = np.abs(s[ts <= T]).max(), np.abs(s[ts >= ts[-1] - T]).max()
+print(f"swing of the last period / the first: {last / first:.3f}")
 err = T / T_th - 1
 print(f"seiche period {T:.3f} s, {100 * err:+.2f} % from linear theory (bound {100 * a.tol:g} %)")
 if not abs(err) <= a.tol:
