@@ -57,15 +57,22 @@ def read_diag(d):
     return {k: [float(r[k]) for r in rows] for k in rows[0]} if rows else {}
 
 
-def particle_snapshots(d, fields):
-    """(t, [array per field]) for every ISPH snapshot snap_*.h5 of run folder d, in time order (h5py and numpy are
-    imported here: the other commands need neither)."""
+def snapshots(d):
+    """(t, open h5py.File) for every snapshot snap_*.h5 of run folder d, in time order (h5py is imported here:
+    the other commands do not need it)."""
     import glob
-    import h5py, numpy as np
+    import h5py
     for fn in sorted(glob.glob(os.path.join(d, "snap_*.h5"))):
         with h5py.File(fn, "r") as f:
-            g = f["particles"]
-            yield float(f.attrs["time"]), [np.asarray(g[k]).ravel() for k in fields]
+            yield float(f.attrs["time"]), f
+
+
+def particle_snapshots(d, fields):
+    """(t, [array per field]) for every ISPH snapshot of run folder d, in time order."""
+    import numpy as np
+    for t, f in snapshots(d):
+        g = f["particles"]
+        yield t, [np.asarray(g[k]).ravel() for k in fields]
 
 
 def cmd_error(a):

@@ -128,9 +128,9 @@ PetscErrorCode Particles::Migrate(bool *ok, std::string *what) {
   *ok = true;
   if (period > 0)
     for (PetscInt a = 0; a < n_own; ++a) {
-      if (x[a] < box_x0p)
+      if (x[a] < 0)
         x[a] += period;
-      else if (x[a] >= box_x0p + period)
+      else if (x[a] >= period)
         x[a] -= period;
     }
   // A particle outside the cell DM would be dropped by the migration: say which and where instead.
@@ -202,7 +202,7 @@ PetscErrorCode Particles::BuildHalo(double radius) {
   PetscCall(PetscLogEventEnd(ev, 0, 0, 0, 0));
   for (auto *f : Reals()) PetscCall(Refresh(*f));
   for (auto *f : Ints()) PetscCall(RefreshInt(*f));
-  for (PetscInt k = 0; period > 0 && k < n_all - n_own; ++k) x[n_own + k] += halo_.Shift(k);
+  ShiftGhostX(x);
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -225,7 +225,7 @@ PetscErrorCode Particles::Refresh(std::vector<double> &f, std::vector<double> &g
 PetscErrorCode Particles::RefreshPositions(std::vector<double> &px, std::vector<double> &py) const {
   PetscFunctionBeginUser;
   PetscCall(Refresh(px, py));
-  for (PetscInt k = 0; period > 0 && k < n_all - n_own; ++k) px[n_own + k] += halo_.Shift(k);
+  ShiftGhostX(px);
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

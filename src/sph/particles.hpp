@@ -66,10 +66,10 @@ public:
   std::vector<PetscInt> phase, kind, gid;
   std::vector<PetscInt> row; // global row of the PPE matrix: row_offset + owned index, sent to ghosts
   ParticleBox box{};
-  // Periodic in x with this period (0: not): Migrate() first wraps the owned x into [box_x0p, box_x0p +
-  // period) and the halo sends the particles near one end to the other, shifted. Between two migrations an
-  // owned x may drift past an end by less than half the neighbour skin; its ghosts stay consistent with it.
-  double period = 0, box_x0p = 0;
+  // Periodic in x with this period (0: not): Migrate() first wraps the owned x into [0, period) and the halo
+  // sends the particles near one end to the other, shifted. Between two migrations an owned x may drift past
+  // an end by less than half the neighbour skin; its ghosts stay consistent with it.
+  double period = 0;
   PetscInt migrations = 0;
 
 private:
@@ -81,6 +81,10 @@ private:
   std::vector<std::vector<double> *> Reals() { return {&x, &y, &u, &v, &p}; }
   std::vector<std::vector<PetscInt> *> Ints() { return {&phase, &kind, &gid, &row}; }
   void SortOwned();
+  // Adds each ghost's periodic shift to its x (px: the ghost slots just refreshed from the owners' x).
+  void ShiftGhostX(std::vector<double> &px) const {
+    for (PetscInt k = 0; period > 0 && k < n_all - n_own; ++k) px[n_own + k] += halo_.Shift(k);
+  }
   PetscErrorCode SwarmCopy(bool to_swarm);
 };
 

@@ -108,7 +108,8 @@ private:
     const double fy = gravity_ ? GravityAcceleration(ctx_, a) : 0.0, fx = periodic_ ? 0.0 : ctx_.gx;
     return ctx_.rho0[a] * ((bx ? dxw * us_[a] / dt : dxw * fx) + (by ? dyw * vs_[a] / dt : dyw * fy));
   }
-  // A closed box under Neumann walls (no Dirichlet row): the mean fluid pressure, kept at its start value.
+  // A closed box (under Neumann walls, or with -sph_pressure_level): the mean fluid pressure, kept at its
+  // start value.
   double p_level_ = 0;
   PetscErrorCode WriteFields(PetscViewer h5, const char *group, bool checkpoint);
 };
@@ -237,8 +238,8 @@ double SphMethod::Hydrostatic(double x, double y) const {
     if (r > 0) sum += (r - ctx_.RhoRef(yy)) * (s.ly - y0) / n;
   }
   // Below the floor / above the top: continue with the density at the boundary.
-  const double rb = rho(y0 == 0 ? 1e-12 : s.ly - 1e-12);
-  if (rb > 0) sum += (rb - ctx_.RhoRef(y0 == 0 ? 1e-12 : s.ly - 1e-12)) * (y0 - y);
+  const double yb = y0 == 0 ? 1e-12 : s.ly - 1e-12, rb = rho(yb);
+  if (rb > 0) sum += (rb - ctx_.RhoRef(yb)) * (y0 - y);
   return s.gravity * sum;
 }
 
@@ -298,17 +299,17 @@ PetscErrorCode SphMethod::SetUp(const Scene &scene) {
   ctx_.rho_ref = buoyancy_ == 0 && !scene.Void() ? scene.ambient.rho : 0.0;
   if (buoyancy_ == 2) {
     DcCheckInput(!scene.Void(), "option -sph_buoyancy stratified: needs an ambient fluid (-ambient_rho > 0)");
-    // The initial horizontal-mean density in bins of a quarter spacing, sampled on 8 points per spacing.
+    // The initial horizontal-mean density in bins of a quarter spacing, sampled on 8 points per spacing (a
+    // single fluid has no dense region: the ambient's density throughout).
     const PetscInt nb = 4 * ny_, nsx = 8 * nx_;
     ctx_.bg_dy = scene.ly / nb;
     ctx_.rho_bg.assign(nb, 0.0);
-    const bool two = scene.TwoPhase();
     for (PetscInt k = 0; k < nb; ++k) {
       double f = 0;
       for (PetscInt i = 0; i < nsx; ++i)
-        f += two && scene.InDense((i + 0.5) * scene.lx / nsx, (k + 0.5) * ctx_.bg_dy) ? 1.0 : 0.0;
+        f += scene.InDense((i + 0.5) * scene.lx / nsx, (k + 0.5) * ctx_.bg_dy) ? 1.0 : 0.0;
       f /= nsx;
-      ctx_.rho_bg[k] = two ? f * scene.dense.rho + (1 - f) * scene.ambient.rho : scene.ambient.rho;
+      ctx_.rho_bg[k] = f * scene.dense.rho + (1 - f) * scene.ambient.rho;
     }
   }
   PetscCall(LogEvent("NbrSearch", &ev_nbr_));
@@ -351,7 +352,7 @@ PetscErrorCode SphMethod::SetUp(const Scene &scene) {
   const double top = scene.bc[Top] == Bc::Open ? 2 * scene.ly + (L + 1) * ey_ : scene.ly + (L + 1) * ey_;
   P_.box = {-(L + 1) * ex_, -(L + 1) * ey_, scene.lx + (L + 1) * ex_, top};
   if (periodic_) {
-    P_.period = scene.lx, P_.box_x0p = 0;
+    P_.period = scene.lx;
     DcCheckInput(
         scene.lx > 2 * Radius(),
         "option -domain_lx %.6g: a periodic box must be longer than twice the neighbour search radius "

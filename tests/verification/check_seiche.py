@@ -19,7 +19,7 @@ import json, os, sys
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
-from dctest import check_args, check_parser, fail, ok, run  # noqa: E402  (the harness's launcher)
+from dctest import check_args, check_parser, fail, ok, run, snapshots  # noqa: E402  (the harness's launcher)
 
 ap = check_parser(__doc__)
 ap.add_argument("--tol", type=float, default=0.05)
@@ -37,22 +37,18 @@ k = np.pi / L
 omega = np.sqrt(g * k * (rd - ra) / (rd / np.tanh(k * hd) + ra / np.tanh(k * ha)))
 T_th = 2 * np.pi / omega
 
-import h5py  # noqa: E402
-
 ts, xc = [], []
-snaps = sorted(f for f in os.listdir(a.out) if f.startswith("snap_") and f.endswith(".h5"))
-for fn in snaps:
-    with h5py.File(os.path.join(a.out, fn), "r") as h:
-        ts.append(float(h.attrs["time"]))
-        if "particles" in h:
-            x, ph, kind = (np.asarray(h["particles"][q]).ravel() for q in ("x", "phase", "kind"))
-            m = (kind == 0) & (ph == 0)
-            xc.append(float(np.mean(x[m])))
-        else:
-            f = np.squeeze(np.asarray(h["f"]))  # (ny, nx), cell centres
-            nx = f.shape[-1]
-            xcell = (np.arange(nx) + 0.5) * L / nx
-            xc.append(float(np.sum(f * xcell[None, :]) / np.sum(f)))
+for t, h in snapshots(a.out):
+    ts.append(t)
+    if "particles" in h:
+        x, ph, kind = (np.asarray(h["particles"][q]).ravel() for q in ("x", "phase", "kind"))
+        m = (kind == 0) & (ph == 0)
+        xc.append(float(np.mean(x[m])))
+    else:
+        f = np.squeeze(np.asarray(h["f"]))  # (ny, nx), cell centres
+        nx = f.shape[-1]
+        xcell = (np.arange(nx) + 0.5) * L / nx
+        xc.append(float(np.sum(f * xcell[None, :]) / np.sum(f)))
 ts, xc = np.array(ts), np.array(xc)
 s = xc - np.mean(xc[ts > 0])
 cross = []
