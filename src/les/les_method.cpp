@@ -23,7 +23,7 @@ const char *const convection_names[] = {"quick", "vanleer", "upwind"};
 const char *const time_names[] = {"bdf2", "euler"};
 const char *const sgs_names[] = {"none", "smagorinsky", "dynamic"};
 const char *const viscous_names[] = {"explicit", "implicit"};
-const char *const normal_names[] = {"youngs", "myc"};
+const char *const normal_names[] = {"youngs", "myc", "elvira"};
 const char *const gradient_names[] = {"second", "fourth"};
 
 class LesMethod : public Method {
@@ -107,8 +107,8 @@ PetscErrorCode LesMethod::SetFromOptions() {
                               "", gradient_names, 2, gradient_names[gradient_], &gradient_, NULL));
   PetscCall(PetscOptionsEList("-les_vof_normal",
                               "PLIC interface normal: youngs (Youngs 1982), myc (mixed "
-                              "Youngs-centred, Aulisa et al. 2007)",
-                              "", normal_names, 2, normal_names[s_.vof_normal], &s_.vof_normal, NULL));
+                              "Youngs-centred, Aulisa et al. 2007), elvira (Pilliod & Puckett 2004)",
+                              "", normal_names, 3, normal_names[s_.vof_normal], &s_.vof_normal, NULL));
   PetscCall(PetscOptionsEList("-les_viscous",
                               "Viscous term: explicit (no solve; limit on dt), implicit (the "
                               "paper's; solved by the mom_ KSP)",

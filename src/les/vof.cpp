@@ -10,16 +10,47 @@ namespace {
 
 constexpr double kEps = 1e-12;
 
+// ELVIRA (Pilliod & Puckett 2004, J. Comput. Phys. 199:465): six candidate lines from the backward, centred
+// and forward differences of the 3x3 block's column sums (heights along y) and row sums (widths along x); the
+// one whose extension over the block reproduces the nine fractions best in the least-squares sense. Exact
+// for any straight interface whose 3x3 block it crosses as a graph (second-order, where Youngs and MYC are
+// first-order). yx, yy: Youngs' components, which give each family its orientation.
+inline void Elvira(PetscScalar **f, PetscInt i, PetscInt j, double yx, double yy, double *m1, double *m2) {
+  double col[3], row[3];
+  for (int k = 0; k < 3; ++k) {
+    col[k] = f[j - 1][i - 1 + k] + f[j][i - 1 + k] + f[j + 1][i - 1 + k];
+    row[k] = f[j - 1 + k][i - 1] + f[j - 1 + k][i] + f[j - 1 + k][i + 1];
+  }
+  const double fc = f[j][i];
+  const double sy = yy >= 0 ? 1 : -1, sx = yx >= 0 ? 1 : -1;
+  const double cand[6][2] = {{-0.5 * (col[2] - col[0]), sy}, {-(col[1] - col[0]), sy}, {-(col[2] - col[1]), sy},
+                             {sx, -0.5 * (row[2] - row[0])}, {sx, -(row[1] - row[0])}, {sx, -(row[2] - row[1])}};
+  double best = HUGE_VAL;
+  for (const auto &m : cand) {
+    const double s = std::fabs(m[0]) + std::fabs(m[1]);
+    const double n1 = m[0] / s, n2 = m[1] / s, a = plic::Alpha(n1, n2, fc);
+    double err = 0;
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di) {
+        const double e = plic::Area(n1, n2, a - n1 * di - n2 * dj) - f[j + dj][i + di];
+        err += e * e;
+      }
+    if (err < best) best = err, *m1 = n1, *m2 = n2;
+  }
+}
+
 // The interface normal (pointing out of the fluid) in the cell's unit coordinates, |m1| + |m2| = 1.
 // Youngs (1982): the 3x3 (1,2,1)-weighted gradient. MYC, mixed Youngs-centred (Aulisa et al. 2007, as in
 // Basilisk's mycs): the centred column normal of the dominant direction, unless Youngs' is the steeper one.
-inline void Normal(PetscScalar **f, PetscInt i, PetscInt j, bool myc, double *m1, double *m2) {
+// ELVIRA: above.
+inline void Normal(PetscScalar **f, PetscInt i, PetscInt j, VofNormal kind, double *m1, double *m2) {
   const double yx = (f[j + 1][i - 1] + 2 * f[j][i - 1] + f[j - 1][i - 1]) -
                     (f[j + 1][i + 1] + 2 * f[j][i + 1] + f[j - 1][i + 1]) + 1e-30;
   const double yy = (f[j - 1][i + 1] + 2 * f[j - 1][i] + f[j - 1][i - 1]) -
                     (f[j + 1][i + 1] + 2 * f[j + 1][i] + f[j + 1][i - 1]) + 1e-30;
   double mx = yx, my = yy;
-  if (myc) {
+  if (kind == VofNormal::Elvira) return Elvira(f, i, j, yx, yy, m1, m2);
+  if (kind == VofNormal::Myc) {
     const double ct = f[j + 1][i - 1] + f[j + 1][i] + f[j + 1][i + 1];
     const double cb = f[j - 1][i - 1] + f[j - 1][i] + f[j - 1][i + 1];
     const double cr = f[j - 1][i + 1] + f[j][i + 1] + f[j + 1][i + 1];
@@ -40,18 +71,18 @@ inline void Normal(PetscScalar **f, PetscInt i, PetscInt j, bool myc, double *m1
 
 // Volume (as a fraction of the cell) that leaves donor cell (i,j) through the face on its high side (hi =
 // true) or low side, within a strip of width w (in cell units), for the sweep direction dir.
-inline double StripVolume(PetscScalar **f, PetscInt i, PetscInt j, double w, bool hi, int dir, bool myc) {
+inline double StripVolume(PetscScalar **f, PetscInt i, PetscInt j, double w, bool hi, int dir, VofNormal normal) {
   const double fc = f[j][i];
   if (fc <= kEps) return 0;
   if (fc >= 1 - kEps) return w;
   double m1, m2;
-  Normal(f, i, j, myc, &m1, &m2);
+  Normal(f, i, j, normal, &m1, &m2);
   const double a = plic::Alpha(m1, m2, fc);
   const double s0 = hi ? 1 - w : 0, s1 = hi ? 1 : w;
   return dir == 0 ? plic::StripX(m1, m2, a, s0, s1) : plic::StripY(m1, m2, a, s0, s1);
 }
 
-PetscErrorCode Sweep(const LesGrid &g, Vec F, Vec Fl, Vec C, Vec Vel, PetscReal dt, int dir, bool myc,
+PetscErrorCode Sweep(const LesGrid &g, Vec F, Vec Fl, Vec C, Vec Vel, PetscReal dt, int dir, VofNormal normal,
                      double *clip) {
   PetscScalar **f, **fn, **c, **vel;
   PetscFunctionBeginUser;
@@ -65,11 +96,11 @@ PetscErrorCode Sweep(const LesGrid &g, Vec F, Vec Fl, Vec C, Vec Vel, PetscReal 
   auto flux = [&](PetscInt i, PetscInt j) {
     const double cf = vel[j][i] * dt / h;
     if (cf > 0)
-      return dir == 0 ? StripVolume(f, i - 1, j, cf, true, 0, myc)
-                      : StripVolume(f, i, j - 1, cf, true, 1, myc);
+      return dir == 0 ? StripVolume(f, i - 1, j, cf, true, 0, normal)
+                      : StripVolume(f, i, j - 1, cf, true, 1, normal);
     if (cf < 0)
-      return -(dir == 0 ? StripVolume(f, i, j, -cf, false, 0, myc)
-                        : StripVolume(f, i, j, -cf, false, 1, myc));
+      return -(dir == 0 ? StripVolume(f, i, j, -cf, false, 0, normal)
+                        : StripVolume(f, i, j, -cf, false, 1, normal));
     return 0.0;
   };
   // Each face's flux once: carried along the row (x sweep) or from the row below (y sweep).
@@ -99,6 +130,10 @@ PetscErrorCode Sweep(const LesGrid &g, Vec F, Vec Fl, Vec C, Vec Vel, PetscReal 
 
 } // namespace
 
+void VofCellNormal(PetscScalar **f, PetscInt i, PetscInt j, VofNormal kind, double *m1, double *m2) {
+  Normal(f, i, j, kind, m1, m2);
+}
+
 PetscErrorCode VofAdvect(const LesGrid &g, Vec F, Vec Fl, Vec C, Vec Ul, Vec Vl, PetscReal dt,
                          PetscInt parity, VofNormal normal, PetscReal *clip) {
   PetscScalar **f, **c;
@@ -110,10 +145,9 @@ PetscErrorCode VofAdvect(const LesGrid &g, Vec F, Vec Fl, Vec C, Vec Ul, Vec Vl,
   PetscCall(DMDAVecRestoreArray(g.da, C, &c));
   PetscCall(DMDAVecRestoreArrayRead(g.da, F, &f));
   const int first = parity % 2 == 0 ? 0 : 1;
-  const bool myc = normal == VofNormal::Myc;
   double cl = 0, gcl;
-  PetscCall(Sweep(g, F, Fl, C, first == 0 ? Ul : Vl, dt, first, myc, &cl));
-  PetscCall(Sweep(g, F, Fl, C, first == 0 ? Vl : Ul, dt, 1 - first, myc, &cl));
+  PetscCall(Sweep(g, F, Fl, C, first == 0 ? Ul : Vl, dt, first, normal, &cl));
+  PetscCall(Sweep(g, F, Fl, C, first == 0 ? Vl : Ul, dt, 1 - first, normal, &cl));
   if (clip) {
     PetscCallMPI(MPI_Allreduce(&cl, &gcl, 1, MPI_DOUBLE, MPI_MAX, PETSC_COMM_WORLD));
     *clip = gcl;

@@ -1,6 +1,9 @@
 // PLIC geometry (src/les/plic.cpp) against an independent exact computation: the area of the unit square (or
-// a strip of it) clipped by the half-plane m1 x + m2 y <= a, by Sutherland-Hodgman polygon clipping.
+// a strip of it) clipped by the half-plane m1 x + m2 y <= a, by Sutherland-Hodgman polygon clipping. And the
+// interface normals of src/les/vof.cpp on straight lines: ELVIRA must return the exact normal wherever the
+// line crosses the 3x3 block as a graph (Pilliod & Puckett 2004, J. Comput. Phys. 199:465, sec. 4), Youngs not.
 #include "les/plic.hpp"
+#include "les/vof.hpp"
 #include "unit/check.hpp"
 #include <random>
 #include <vector>
@@ -62,6 +65,39 @@ int main(int argc, char **argv) {
   CHECK_NEAR(Area(1, 1, 2.1), 1, 0);
   CHECK_NEAR(Area(1, 1, 1), 0.5, 1e-15);
   CHECK_NEAR(Area(-1, 0, -0.25), 0.75, 1e-15);
+
+  // Normals on straight lines through the centre cell of a 3x3 block, fractions by polygon clipping. The
+  // block spans [-1, 2]^2 in the centre cell's unit coordinates.
+  double worst_elvira = 0, worst_youngs = 0;
+  int graphs = 0;
+  for (int n = 0; n < 20000; ++n) {
+    const double th = M_PI * U(rng), m1 = std::cos(th), m2 = std::sin(th);
+    const double a = m1 * F(rng) + m2 * F(rng); // through a random point of the centre cell
+    double store[3][3];
+    PetscScalar *rows[3] = {store[0], store[1], store[2]};
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 3; ++i) store[j][i] = ClippedArea(i - 1, i, j - 1, j, m1, m2, a);
+    if (store[1][1] < 1e-6 || store[1][1] > 1 - 1e-6) continue;
+    // A graph over the block: every column holds part of the line (y = y(x) in (-1, 2)), or every row.
+    bool col = std::fabs(m2) > 1e-9, row = std::fabs(m1) > 1e-9;
+    for (double x : {-1.0, 0.0, 1.0, 2.0}) col = col && (a - m1 * x) / m2 > -1 && (a - m1 * x) / m2 < 2;
+    for (double y : {-1.0, 0.0, 1.0, 2.0}) row = row && (a - m2 * y) / m1 > -1 && (a - m2 * y) / m1 < 2;
+    if (!col && !row) continue;
+    ++graphs;
+    const double s = std::fabs(m1) + std::fabs(m2);
+    double e1, e2;
+    dcflow::VofCellNormal(rows, 1, 1, dcflow::VofNormal::Elvira, &e1, &e2);
+    worst_elvira = std::max(worst_elvira, std::fabs(e1 - m1 / s) + std::fabs(e2 - m2 / s));
+    dcflow::VofCellNormal(rows, 1, 1, dcflow::VofNormal::Youngs, &e1, &e2);
+    worst_youngs = std::max(worst_youngs, std::fabs(e1 - m1 / s) + std::fabs(e2 - m2 / s));
+  }
+  PetscCall(PetscPrintf(PETSC_COMM_WORLD,
+                        "straight lines (%d graphs over the block): worst |m - m_exact|_1 ELVIRA %.3g, Youngs "
+                        "%.3g\n",
+                        graphs, worst_elvira, worst_youngs));
+  CHECK(graphs > 5000);
+  CHECK_NEAR(worst_elvira, 0, 1e-9);
+  CHECK(worst_youngs > 1e-2); // the test can tell a first-order normal from an exact one
   int code = dctest::Finish();
   PetscCall(PetscFinalize());
   return code;

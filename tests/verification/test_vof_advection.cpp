@@ -4,7 +4,8 @@
 //
 //   -case reversed  Basilisk's src/test/reversed.c (time-reversed single vortex, T = 15): the error
 //                   e = f(T) - f(0) is compared with Basilisk's at the same N
-//                   (tests/data/vof_reversed_vortex_basilisk.csv); the bar is "match or beat" at N = 64, 128.
+//                   (tests/data/vof_reversed_vortex_basilisk.csv); the bar is "match or beat" at the N listed
+//                   by -match (default 64,128).
 //   -case zalesak   Zalesak's slotted disk (Zalesak 1979) in solid-body rotation, one revolution; relative
 //                   shape error against the literature for Youngs-PLIC.
 //
@@ -15,7 +16,7 @@
 // ordering, so they do not depend on the number of ranks; the "fingerprint" line is compared between 1 and 2
 // ranks by ctest.
 //
-// Options: -case reversed|zalesak, -n N (cells per side), -reference CSV (Basilisk's errors; default the copy
+// Options: -case reversed|zalesak, -n N (cells per side), -normal youngs|myc|elvira, -match N1,N2,..., -reference CSV (Basilisk's errors; default the copy
 // in tests/data), -courant C (max face Courant number per sweep, default 0.45), -initial_view / -final_view
 // (PETSc viewers for f).
 #include "les/grid.hpp"
@@ -264,8 +265,15 @@ int main(int argc, char **argv) {
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-courant", &courant, NULL));
   char normal_name[16] = "youngs";
   PetscCall(PetscOptionsGetString(NULL, NULL, "-normal", normal_name, sizeof normal_name, NULL));
+  // The N at which the reversed vortex must match or beat Basilisk (-match 32,64,128; default 64,128).
+  PetscInt match[8] = {64, 128}, nmatch = 8;
+  PetscBool match_set;
+  PetscCall(PetscOptionsGetIntArray(NULL, NULL, "-match", match, &nmatch, &match_set));
+  if (!match_set) nmatch = 2;
   const dcflow::VofNormal normal =
-      !std::strcmp(normal_name, "myc") ? dcflow::VofNormal::Myc : dcflow::VofNormal::Youngs;
+      !std::strcmp(normal_name, "myc")      ? dcflow::VofNormal::Myc
+      : !std::strcmp(normal_name, "elvira") ? dcflow::VofNormal::Elvira
+                                            : dcflow::VofNormal::Youngs;
   const bool reversed = !std::strcmp(name, "reversed");
   PetscCheck(reversed || !std::strcmp(name, "zalesak"), PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
              "-case: '%s' is not reversed or zalesak", name);
@@ -391,9 +399,9 @@ int main(int argc, char **argv) {
         PetscCall(PetscPrintf(PETSC_COMM_WORLD,
                               "  (Basilisk uniform-grid reversed.cref L1_avg %.6g, ratio %.3f)\n", uniform,
                               e.l1_avg / uniform));
-      // The bar: match or beat Basilisk (the CSV's numbers) at N = 64 and 128.
-      if (n == 64 || n == 128) CHECK(e.l1_avg <= 1.0 * row[0]);
-    } else if (n == 64 || n == 128) {
+      // The bar: match or beat Basilisk (the CSV's numbers) at the N of -match.
+      if (std::count(match, match + nmatch, n)) CHECK(e.l1_avg <= 1.0 * row[0]);
+    } else if (std::count(match, match + nmatch, n)) {
       CHECK(have); // the bar must be there to compare with
     } else {
       PetscCall(PetscPrintf(PETSC_COMM_WORLD,

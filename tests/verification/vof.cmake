@@ -11,6 +11,12 @@ foreach(n 32 64 128)
   dcflow_test(verification_vof_reversed_n${n} "verification;mpi2" ${MPIRUN} -n 2 ${VOF_TEST} -case reversed
               -n ${n} ${VOF_REF})
 endforeach()
+# ELVIRA normals at Basilisk's CFL 0.5 (reversed.ref's header): match or beat Basilisk at all three N, 32 included,
+# where Youngs' first-order normals give 1.19x (ELVIRA: 0.98x, 0.51x, 0.70x when written).
+foreach(n 32 64 128)
+  dcflow_test(verification_vof_reversed_elvira_n${n} "verification;mpi2" ${MPIRUN} -n 2 ${VOF_TEST} -case reversed
+              -n ${n} -normal elvira -courant 0.5 -match 32,64,128 ${VOF_REF})
+endforeach()
 dcflow_test(verification_vof_zalesak "verification;mpi2" ${MPIRUN} -n 2 ${VOF_TEST} -case zalesak -n 128)
 # Zalesak's disk converges: the shape error falls at least at first order from N = 64 to 128 (Youngs' normals
 # are first-order accurate, Pilliod & Puckett 2004, J. Comput. Phys. 199:465; corners keep it there).
@@ -37,5 +43,6 @@ echo \"2 ranks: $b\"
 test -n \"$a\" && test \"$a\" = \"$b\"")
 set_tests_properties(verification_vof_reversed_n32 verification_vof_reversed_n64 verification_vof_reversed_n128
                      verification_vof_zalesak verification_vof_reversed_n64_np1 verification_vof_ranks
-                     verification_vof_zalesak_order
+                     verification_vof_zalesak_order verification_vof_reversed_elvira_n32
+                     verification_vof_reversed_elvira_n64 verification_vof_reversed_elvira_n128
                      PROPERTIES TIMEOUT 180)
