@@ -55,7 +55,8 @@ private:
   PetscReal dx_ = 0.005, hfac_ = 1.3, cfl_ = 0.2, cfl_max_ = 1.0, growth_ = 1.2, skin_ = 1.0,
             fs_thresh_ = 1.5;
   PetscReal shift_ = 2.0, lapcorr_limit_ = 0.5;
-  PetscInt kernel_ = 0, grad_ = 1, buoyancy_ = 0, search_every_ = 20, layers_ = 3, wallp_ = 1;
+  PetscBool buoyancy_set_ = PETSC_FALSE;
+  PetscInt kernel_ = 0, grad_ = 1, buoyancy_ = 2, search_every_ = 20, layers_ = 3, wallp_ = 1;
   PetscBool check_nbrs_ = PETSC_FALSE, correct_ = PETSC_TRUE, lapcorr_ = PETSC_FALSE, relevel_ = PETSC_FALSE,
             relevel_set_ = PETSC_FALSE;
   // Set-up.
@@ -156,11 +157,11 @@ PetscErrorCode SphMethod::SetFromOptions() {
                        "", lapcorr_limit_, &lapcorr_limit_, NULL));
   PetscCall(
       PetscOptionsEList("-sph_buoyancy",
-                        "Gravity: reduced (the ambient's hydrostatic pressure removed from the PPE; "
-                        "default), full (the paper's: g on every particle), stratified (the initial "
-                        "horizontal-mean stratification's hydrostatic pressure removed: a layered rest is "
-                        "exact)",
-                        "", buoyancy_names, 3, buoyancy_names[buoyancy_], &buoyancy_, NULL));
+                        "Gravity: stratified (the initial horizontal-mean stratification's hydrostatic "
+                        "pressure removed from the PPE, so a layered rest is exact; the default with an "
+                        "ambient fluid), reduced (the ambient's hydrostatic pressure removed), full (the "
+                        "paper's: g on every particle; the default without an ambient, where the three agree)",
+                        "", buoyancy_names, 3, buoyancy_names[buoyancy_], &buoyancy_, &buoyancy_set_));
   PetscCall(PetscOptionsReal("-sph_cfl", "Courant number of the adaptive time step, |u|max dt / h", "", cfl_,
                              &cfl_, NULL));
   PetscCall(PetscOptionsReal("-sph_cfl_max", "Courant number above which a step is a CFL blow-up (fixed -dt)",
@@ -296,6 +297,8 @@ PetscErrorCode SphMethod::SetUp(const Scene &scene) {
     ctx_.noslip[k] = scene.bc[k] == Bc::Wall;
   ctx_.scene = &scene, ctx_.P = &P_, ctx_.kernel = kernel_obj_.get(), ctx_.nl = &nl_;
   ctx_.V = ex_ * ey_, ctx_.eta2 = 0.01 * h_ * h_, ctx_.dx = ex_;
+  // Without an ambient fluid nothing is removed: the default is then full (reduced would be the same).
+  if (scene.Void() && !buoyancy_set_) buoyancy_ = 1;
   ctx_.rho_ref = buoyancy_ == 0 && !scene.Void() ? scene.ambient.rho : 0.0;
   if (buoyancy_ == 2) {
     DcCheckInput(!scene.Void(), "option -sph_buoyancy stratified: needs an ambient fluid (-ambient_rho > 0)");

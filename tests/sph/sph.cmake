@@ -140,11 +140,12 @@ dcflow_test(stability_sph_lock_t0_20 "stability;mpi2" ${DCTEST} run --dcflow ${D
             --expect diag.nn_p01.min=0.4,1 --expect diag.nn_max.max=1,1.5 -- ${SPH_LOCK} -sph_dx 0.01 -t_end 24.2)
 # The real saltwater two-layer rest (scenes/stratified_rest.opts, 1012 under 998, g = 9.81) for 10 000 steps (issue
 # 6), dx = 1 cm, 2 ranks, with the initial stratification's hydrostatic pressure taken out (-sph_buoyancy
-# stratified): every particle is then force-free and stays at rest to round-off (measured u_max 0 over 10 017
-# steps, 28 s). This holds by construction, and checks the construction: the background profile's bins, the
-# initial pressure and the outer wall layers' continuation must agree with the layers, or the rest moves. With the
-# default (-sph_buoyancy reduced, the ambient as the reference) it reaches 0.06-0.11 m/s within 10 s: eq. 8's
-# gradient of the kinked p' is not the layers' buoyancy at the interface (not fixed yet: issue 6).
+# stratified, the default with an ambient fluid since 2026-12-13; stated here all the same): every particle is
+# then force-free and stays at rest to round-off (measured u_max 0 over 10 017 steps, 28 s). This holds by
+# construction, and checks the construction: the background profile's bins, the initial pressure and the outer
+# wall layers' continuation must agree with the layers, or the rest moves. With -sph_buoyancy reduced (the ambient
+# as the reference, the default before) it reaches 0.06-0.11 m/s within 10 s: eq. 8's gradient of the kinked p'
+# is not the layers' buoyancy at the interface, which still shows in moving layered flows (the seiche below).
 dcflow_test(stability_sph_rest_salt_1e4 "stability;mpi2" ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}"
             -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/sph_rest_salt --expect steps=10000,11000
             --expect diag.u_max.max=0,1e-9 --expect diag.mass_dense.relchange=0,1e-12 --
@@ -152,7 +153,7 @@ dcflow_test(stability_sph_rest_salt_1e4 "stability;mpi2" ${DCTEST} run --dcflow 
             -sph_buoyancy stratified -t_end 222)
 # Internal seiche (scenes/internal_seiche.opts, the LES test of tests/verification/flow.cmake), dx = 5 mm (3 200
 # particles), 2 ranks, 27 s: the period within 10 % of linear theory (Lamb 1932: T = 10.59 s). Measured +6.1 %
-# with -sph_buoyancy stratified (+8.4 % with the default reduced; the LES 80 x 40 gets +1.9 %). The ISPH damps the
+# with -sph_buoyancy stratified (+8.4 % with -sph_buoyancy reduced; the LES 80 x 40 gets +1.9 %). The ISPH damps the
 # swing to 1/5 in 2.5 periods (the LES keeps it): the shifting that keeps the particles ordered also diffuses the
 # interface (without it, -13.6 % and irregular). With the buoyancy halved in src/sph/gravity.cpp: +52 %.
 dcflow_test(verification_seiche_sph "verification;mpi2" ${DCFLOW_PYTHON}
