@@ -23,8 +23,9 @@ inline void Elvira(PetscScalar **f, PetscInt i, PetscInt j, double yx, double yy
   }
   const double fc = f[j][i];
   const double sy = yy >= 0 ? 1 : -1, sx = yx >= 0 ? 1 : -1;
-  const double cand[6][2] = {{-0.5 * (col[2] - col[0]), sy}, {-(col[1] - col[0]), sy}, {-(col[2] - col[1]), sy},
-                             {sx, -0.5 * (row[2] - row[0])}, {sx, -(row[1] - row[0])}, {sx, -(row[2] - row[1])}};
+  const double cand[6][2] = {{-0.5 * (col[2] - col[0]), sy}, {-(col[1] - col[0]), sy},
+                             {-(col[2] - col[1]), sy},       {sx, -0.5 * (row[2] - row[0])},
+                             {sx, -(row[1] - row[0])},       {sx, -(row[2] - row[1])}};
   double best = HUGE_VAL;
   for (const auto &m : cand) {
     const double s = std::fabs(m[0]) + std::fabs(m[1]);
@@ -71,7 +72,8 @@ inline void Normal(PetscScalar **f, PetscInt i, PetscInt j, VofNormal kind, doub
 
 // Volume (as a fraction of the cell) that leaves donor cell (i,j) through the face on its high side (hi =
 // true) or low side, within a strip of width w (in cell units), for the sweep direction dir.
-inline double StripVolume(PetscScalar **f, PetscInt i, PetscInt j, double w, bool hi, int dir, VofNormal normal) {
+inline double StripVolume(PetscScalar **f, PetscInt i, PetscInt j, double w, bool hi, int dir,
+                          VofNormal normal) {
   const double fc = f[j][i];
   if (fc <= kEps) return 0;
   if (fc >= 1 - kEps) return w;

@@ -11,12 +11,12 @@ namespace dcflow {
 // The interface normal of the PLIC reconstruction (-les_vof_normal): Youngs (default), MYC or ELVIRA.
 // Against Basilisk's reversed vortex (L1 ratio to Basilisk's at N = 32 / 64 / 128, Courant 0.5,
 // tests/verification/test_vof_advection.cpp): Youngs 1.19 / 0.82 / 0.70, MYC 1.32 / 1.10 / 0.80, ELVIRA
-// 0.98 / 0.51 / 0.70. ELVIRA is the only one exact for straight lines (second-order); Youngs stays the default
-// as the cheapest that meets the bar at N = 64 and 128 (ELVIRA triples the time of the VOF step).
+// 0.98 / 0.51 / 0.70. ELVIRA is the only one exact for straight lines (second-order); Youngs stays the
+// default as the cheapest that meets the bar at N = 64 and 128 (ELVIRA triples the time of the VOF step).
 enum class VofNormal { Youngs = 0, Myc = 1, Elvira = 2 };
 
-// The normal of cell (i, j) from the 3x3 block around it (f indexed [j][i]), pointing out of the fluid, in the
-// cell's unit coordinates, |m1| + |m2| = 1.
+// The normal of cell (i, j) from the 3x3 block around it (f indexed [j][i]), pointing out of the fluid, in
+// the cell's unit coordinates, |m1| + |m2| = 1.
 void VofCellNormal(PetscScalar **f, PetscInt i, PetscInt j, VofNormal kind, double *m1, double *m2);
 
 // Advances F (global) by dt with the face velocities in Ul, Vl (ghosted). Fl, C are work vectors (local,

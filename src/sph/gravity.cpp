@@ -7,13 +7,13 @@
 // what lets dcflow run the real density ratio the paper had to enlarge (-sph_buoyancy full keeps the paper's
 // form). A body force along x (-gravity_x) acts in full: the hydrostatic split is the y part's only.
 //
-// -sph_buoyancy stratified (the default with an ambient fluid) takes out the hydrostatic pressure of the initial
-// stratification instead, rho_ref then a function of height, the initial horizontal mean density (the
-// perturbation-pressure form of ocean and atmosphere models): a particle feels g (rho_a - rho_ref(y_a)) / rho_a,
-// zero for every particle of a layered fluid at rest, and the restoring buoyancy of a displaced one. A layered rest is then a discrete
-// equilibrium; with the ambient as the reference (reduced), eq. 8's gradient of the piecewise linear p' is
-// not exactly the layers' buoyancy at the interface and the walls, and a two-layer rest at dx = 1 cm reached
-// 0.06-0.11 m/s.
+// -sph_buoyancy stratified (the default with an ambient fluid) takes out the hydrostatic pressure of the
+// initial stratification instead, rho_ref then a function of height, the initial horizontal mean density (the
+// perturbation-pressure form of ocean and atmosphere models): a particle feels g (rho_a - rho_ref(y_a)) /
+// rho_a, zero for every particle of a layered fluid at rest, and the restoring buoyancy of a displaced one. A
+// layered rest is then a discrete equilibrium; with the ambient as the reference (reduced), eq. 8's gradient
+// of the piecewise linear p' is not exactly the layers' buoyancy at the interface and the walls, and a
+// two-layer rest at dx = 1 cm reached 0.06-0.11 m/s.
 #include "common/log.hpp"
 #include "sph/forces.hpp"
 

@@ -155,13 +155,13 @@ PetscErrorCode SphMethod::SetFromOptions() {
       PetscOptionsReal("-sph_laplacian_correction_limit",
                        "Largest change of a row's couplings (relative to their sum) the correction may make",
                        "", lapcorr_limit_, &lapcorr_limit_, NULL));
-  PetscCall(
-      PetscOptionsEList("-sph_buoyancy",
-                        "Gravity: stratified (the initial horizontal-mean stratification's hydrostatic "
-                        "pressure removed from the PPE, so a layered rest is exact; the default with an "
-                        "ambient fluid), reduced (the ambient's hydrostatic pressure removed), full (the "
-                        "paper's: g on every particle; the default without an ambient, where the three agree)",
-                        "", buoyancy_names, 3, buoyancy_names[buoyancy_], &buoyancy_, &buoyancy_set_));
+  PetscCall(PetscOptionsEList(
+      "-sph_buoyancy",
+      "Gravity: stratified (the initial horizontal-mean stratification's hydrostatic "
+      "pressure removed from the PPE, so a layered rest is exact; the default with an "
+      "ambient fluid), reduced (the ambient's hydrostatic pressure removed), full (the "
+      "paper's: g on every particle; the default without an ambient, where the three agree)",
+      "", buoyancy_names, 3, buoyancy_names[buoyancy_], &buoyancy_, &buoyancy_set_));
   PetscCall(PetscOptionsReal("-sph_cfl", "Courant number of the adaptive time step, |u|max dt / h", "", cfl_,
                              &cfl_, NULL));
   PetscCall(PetscOptionsReal("-sph_cfl_max", "Courant number above which a step is a CFL blow-up (fixed -dt)",

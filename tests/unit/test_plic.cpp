@@ -1,7 +1,8 @@
 // PLIC geometry (src/les/plic.cpp) against an independent exact computation: the area of the unit square (or
 // a strip of it) clipped by the half-plane m1 x + m2 y <= a, by Sutherland-Hodgman polygon clipping. And the
 // interface normals of src/les/vof.cpp on straight lines: ELVIRA must return the exact normal wherever the
-// line crosses the 3x3 block as a graph (Pilliod & Puckett 2004, J. Comput. Phys. 199:465, sec. 4), Youngs not.
+// line crosses the 3x3 block as a graph (Pilliod & Puckett 2004, J. Comput. Phys. 199:465, sec. 4), Youngs
+// not.
 #include "les/plic.hpp"
 #include "les/vof.hpp"
 #include "unit/check.hpp"
@@ -91,10 +92,11 @@ int main(int argc, char **argv) {
     dcflow::VofCellNormal(rows, 1, 1, dcflow::VofNormal::Youngs, &e1, &e2);
     worst_youngs = std::max(worst_youngs, std::fabs(e1 - m1 / s) + std::fabs(e2 - m2 / s));
   }
-  PetscCall(PetscPrintf(PETSC_COMM_WORLD,
-                        "straight lines (%d graphs over the block): worst |m - m_exact|_1 ELVIRA %.3g, Youngs "
-                        "%.3g\n",
-                        graphs, worst_elvira, worst_youngs));
+  PetscCall(
+      PetscPrintf(PETSC_COMM_WORLD,
+                  "straight lines (%d graphs over the block): worst |m - m_exact|_1 ELVIRA %.3g, Youngs "
+                  "%.3g\n",
+                  graphs, worst_elvira, worst_youngs));
   CHECK(graphs > 5000);
   CHECK_NEAR(worst_elvira, 0, 1e-9);
   CHECK(worst_youngs > 1e-2); // the test can tell a first-order normal from an exact one

@@ -16,9 +16,9 @@
 // ordering, so they do not depend on the number of ranks; the "fingerprint" line is compared between 1 and 2
 // ranks by ctest.
 //
-// Options: -case reversed|zalesak, -n N (cells per side), -normal youngs|myc|elvira, -match N1,N2,..., -reference CSV (Basilisk's errors; default the copy
-// in tests/data), -courant C (max face Courant number per sweep, default 0.45), -initial_view / -final_view
-// (PETSc viewers for f).
+// Options: -case reversed|zalesak, -n N (cells per side), -normal youngs|myc|elvira, -match N1,N2,...,
+// -reference CSV (Basilisk's errors; default the copy in tests/data), -courant C (max face Courant number per
+// sweep, default 0.45), -initial_view / -final_view (PETSc viewers for f).
 #include "les/grid.hpp"
 #include "les/vof.hpp"
 #include "unit/check.hpp"
@@ -270,10 +270,9 @@ int main(int argc, char **argv) {
   PetscBool match_set;
   PetscCall(PetscOptionsGetIntArray(NULL, NULL, "-match", match, &nmatch, &match_set));
   if (!match_set) nmatch = 2;
-  const dcflow::VofNormal normal =
-      !std::strcmp(normal_name, "myc")      ? dcflow::VofNormal::Myc
-      : !std::strcmp(normal_name, "elvira") ? dcflow::VofNormal::Elvira
-                                            : dcflow::VofNormal::Youngs;
+  const dcflow::VofNormal normal = !std::strcmp(normal_name, "myc")      ? dcflow::VofNormal::Myc
+                                   : !std::strcmp(normal_name, "elvira") ? dcflow::VofNormal::Elvira
+                                                                         : dcflow::VofNormal::Youngs;
   const bool reversed = !std::strcmp(name, "reversed");
   PetscCheck(reversed || !std::strcmp(name, "zalesak"), PETSC_COMM_WORLD, PETSC_ERR_USER_INPUT,
              "-case: '%s' is not reversed or zalesak", name);
