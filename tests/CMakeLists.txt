@@ -135,6 +135,11 @@ dcflow_test(validation_dam_break_les "validation;mpi2" ${DCFLOW_PYTHON}
             ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_dam_break.py ${DCFLOW} "${MPIRUN_STR}"
             ${CMAKE_CURRENT_BINARY_DIR}/dam_les -n 2 --max-error 0.10 --
             -options_file ${OPTS}/scenes/dam_break.opts -les_nx 160 -les_ny 60 -t_end 0.3)
+# The same under -les_dt_gravity measured (418 steps instead of 767; 6.35 % against 6.48 %).
+dcflow_test(validation_dam_break_les_measured "validation;mpi2" ${DCFLOW_PYTHON}
+            ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_dam_break.py ${DCFLOW} "${MPIRUN_STR}"
+            ${CMAKE_CURRENT_BINARY_DIR}/dam_les_measured -n 2 --max-error 0.10 --
+            -options_file ${OPTS}/scenes/dam_break.opts -les_nx 160 -les_ny 60 -t_end 0.3 -les_dt_gravity measured)
 
 # --- a scene pays only for the effects it lists: no event of an unlisted effect or unused slot -------------------
 set(EV ${DCTEST} events --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 2)
@@ -186,6 +191,14 @@ dcflow_test(stability_dam_break_impact "stability;mpi2" ${DCTEST} run --dcflow $
             -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/dam_impact --expect diag.f_clip.max=0,1e-9
             --expect diag.mass_dense.relchange=0,1e-9 --expect diag.p_max.max=0,1e5 --
             -options_file ${OPTS}/scenes/dam_break.opts -les_nx 80 -les_ny 30 -t_end 1.0)
+# The same with the step limited by the measured acceleration (-les_dt_gravity measured) instead of the start-up
+# bound g' = 8165 m/s^2: as stable through the impact, the Courant number under 0.9, in fewer steps (measured 885
+# against 1 812 with the default; the bound of 1 000 fails if the option is ignored).
+dcflow_test(stability_dam_break_impact_measured "stability;mpi2" ${DCTEST} run --dcflow ${DCFLOW}
+            --mpiexec "${MPIRUN_STR}" -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/dam_impact_measured
+            --expect diag.f_clip.max=0,1e-9 --expect diag.mass_dense.relchange=0,1e-9 --expect diag.p_max.max=0,1e5
+            --expect diag.cfl.max=0,0.9 --expect steps=1,1000 --
+            -options_file ${OPTS}/scenes/dam_break.opts -les_nx 80 -les_ny 30 -t_end 1.0 -les_dt_gravity measured)
 # The adaptive step at 0.9 of the VOF's bound (Courant 0.45 of 0.5) stays stable through the lock exchange.
 dcflow_test(stability_cfl_at_limit "stability;mpi2" ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}"
             -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/cfl_limit --expect diag.kinetic_energy.max=0,0.70

@@ -1,6 +1,7 @@
 #include "les/effects.hpp"
 #include "common/log.hpp"
 #include "les/momentum.hpp"
+#include <algorithm>
 #include <cmath>
 
 namespace dcflow {
@@ -18,10 +19,38 @@ public:
     PetscFunctionReturn(PETSC_SUCCESS);
   }
   PetscErrorCode StableDt(LesState &s, DtLimit *lim) override {
-    // Fluid starting from rest gains g' dt in one step; keep its Courant number g' dt^2 / dx below 1/4.
-    const double gr = s.scene->TwoPhase() ? s.scene->gprime : 0;
-    if (gr > 0) lim->Min(0.5 * std::sqrt(PetscMin(s.g.dx, s.g.dy) / gr), "gravity");
-    return PETSC_SUCCESS;
+    // Fluid gains a dt in one step; keep the Courant number of that gain, a dt^2 / dx, below 1/4. The
+    // start-up bound (-les_dt_gravity startup, the default, on every step) is the scene's g' = g (rho_d -
+    // rho_a) / rho_a: the ambient next to the dense fluid can be driven that hard (water under air: 8165
+    // m/s^2; the applied buoyancy g (1 - rho_a / rho_d) instead let the dam break's first step reach
+    // Courant 1.32). Under -les_dt_gravity measured, after the first step a is the largest face acceleration
+    // of the last step, (u^n - u^{n-1}) / dt_old, and at least the buoyancy the dense fluid is given: a wall
+    // impact shortens the step, a slumping column is no longer held at the start-up bound (1/29 of the step
+    // for water under air, 3.9e-4 s on 5 mm cells at Courant 0.07-0.22). Not the default: a water/air rest,
+    // whose air-side disturbance at the interface grows under either bound, grows much faster at the longer
+    // step.
+    const Scene &sc = *s.scene;
+    PetscFunctionBeginUser;
+    if (!sc.TwoPhase() || sc.gprime <= 0) PetscFunctionReturn(PETSC_SUCCESS);
+    double a = sc.gprime;
+    if (s.gravity_dt_measured && s.have_old && s.dt_old > 0) {
+      PetscReal du, dv;
+      if (!work_u_) PetscCall(VecDuplicate(s.U, &work_u_));
+      if (!work_v_) PetscCall(VecDuplicate(s.V, &work_v_));
+      PetscCall(VecWAXPY(work_u_, -1, s.Uold, s.U));
+      PetscCall(VecWAXPY(work_v_, -1, s.Vold, s.V));
+      PetscCall(VecNorm(work_u_, NORM_INFINITY, &du));
+      PetscCall(VecNorm(work_v_, NORM_INFINITY, &dv));
+      a = std::max(PetscMax(du, dv) / s.dt_old, sc.gravity * (1 - sc.ambient.rho / sc.dense.rho));
+    }
+    if (a > 0) lim->Min(0.5 * std::sqrt(PetscMin(s.g.dx, s.g.dy) / a), "gravity");
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  PetscErrorCode Destroy() override {
+    PetscFunctionBeginUser;
+    PetscCall(VecDestroy(&work_u_));
+    PetscCall(VecDestroy(&work_v_));
+    PetscFunctionReturn(PETSC_SUCCESS);
   }
   PetscErrorCode BodyForce(LesState &s, PetscReal k, Vec Us, Vec Vs) override {
     PetscScalar **rho, **vs;
@@ -44,6 +73,7 @@ public:
 
 private:
   PetscLogEvent ev_ = 0;
+  Vec work_u_ = nullptr, work_v_ = nullptr; // u^n - u^{n-1} for the step limit
 };
 
 } // namespace

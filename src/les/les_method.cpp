@@ -24,6 +24,7 @@ const char *const time_names[] = {"bdf2", "euler"};
 const char *const sgs_names[] = {"none", "smagorinsky", "dynamic"};
 const char *const viscous_names[] = {"explicit", "implicit"};
 const char *const normal_names[] = {"youngs", "myc", "elvira"};
+const char *const dt_gravity_names[] = {"startup", "measured"};
 const char *const gradient_names[] = {"second", "fourth"};
 
 class LesMethod : public Method {
@@ -46,7 +47,8 @@ public:
   }
 
 private:
-  PetscInt nx_ = 200, ny_ = 20, convection_ = 1, time_ = 0, sgs_ = 0, viscous_ = 0, gradient_ = 0;
+  PetscInt nx_ = 200, ny_ = 20, convection_ = 1, time_ = 0, sgs_ = 0, viscous_ = 0, gradient_ = 0,
+           dt_gravity_ = 0;
   PetscReal cfl_ = 0.3, cfl_max_ = 0.9, growth_ = 1.2;
   LesState s_;
   Projection ppe_;
@@ -91,6 +93,13 @@ PetscErrorCode LesMethod::SetFromOptions() {
                              "", cfl_max_, &cfl_max_, NULL));
   PetscCall(PetscOptionsReal("-les_dt_growth", "Largest ratio of one adaptive step to the previous", "",
                              growth_, &growth_, NULL));
+  PetscCall(
+      PetscOptionsEList("-les_dt_gravity",
+                        "Body-force step limit 0.5 sqrt(dx / a): startup (a = the scene's g', every step; "
+                        "default), measured (a = the last step's largest acceleration, at least the "
+                        "applied buoyancy: 2x fewer steps in a dam break; a water/air rest then saturates "
+                        "at 0.27 m/s by t = 6 s, see tests/verification/flow.cmake)",
+                        "", dt_gravity_names, 2, dt_gravity_names[dt_gravity_], &dt_gravity_, NULL));
   PetscCall(
       PetscOptionsEList("-les_convection",
                         "Convection scheme: vanleer (TVD, bounded; default: QUICK's overshoots drive air "
@@ -150,6 +159,7 @@ PetscErrorCode LesMethod::SetUp(const Scene &scene) {
                "-ambient_rho 1.2)");
   s_.scene = &scene;
   s_.viscous_implicit = viscous_ == 1 ? PETSC_TRUE : PETSC_FALSE;
+  s_.gravity_dt_measured = dt_gravity_ == 1 ? PETSC_TRUE : PETSC_FALSE;
   DcCheckInput(viscous_ == 0 || scene.effects.Has("viscosity"),
                "option -les_viscous implicit: needs effect viscosity in -effects (-effects %s)",
                scene.effects.Joined().c_str());

@@ -17,9 +17,10 @@ struct LesState {
   Vec MUl = nullptr;                            // cell dynamic viscosity (ghosted); only with viscosity
   PetscReal dt_old = 0;
   PetscBool have_old = PETSC_FALSE;
-  PetscInt parity = 0;                      // VOF sweep order, alternating every step
-  PetscInt vof_normal = 0;                  // VofNormal: 0 Youngs, 1 MYC
-  PetscBool viscous_implicit = PETSC_FALSE; // -les_viscous implicit: div(mu grad u) by the mom_ KSP
+  PetscInt parity = 0;                         // VOF sweep order, alternating every step
+  PetscInt vof_normal = 0;                     // VofNormal: 0 Youngs, 1 MYC
+  PetscBool viscous_implicit = PETSC_FALSE;    // -les_viscous implicit: div(mu grad u) by the mom_ KSP
+  PetscBool gravity_dt_measured = PETSC_FALSE; // -les_dt_gravity measured: the last step's acceleration
 };
 
 } // namespace dcflow
