@@ -173,15 +173,17 @@ foreach(sig TERM INT)
 endforeach()
 
 # --- convective outflow on any side: a lock released towards a left outlet loses its dense fluid exactly as the
-# mirror image through a right outlet (to 1e-9 of the mass; the schemes are direction-symmetric up to round-off
-# and the alternating sweep order).
+# mirror image through a right outlet (to 1e-7 of the mass; the schemes are direction-symmetric up to round-off
+# and the alternating sweep order, and the current amplifies the round-off: measured 8.5e-9 on 2 ranks, 3.9e-8 on
+# 1, and 1.2e-8 on 1 rank under -les_time euler, all from the moment the dense fluid reaches the outlet; a
+# right outlet velocity transported at t^n while the left one is extrapolated to mid-step differed by 3e-5).
 dcflow_test(outflow_mirror_left_right "mpi2" sh -c "${MPIRUN_STR} -n 2 ${DCFLOW} ${LOCK_STR} -bc_right outflow -domain_lx 1.0 -les_nx 100 -t_end 12 -output_dir out_r > /dev/null && ${MPIRUN_STR} -n 2 ${DCFLOW} ${LOCK_STR} -bc_left outflow -domain_lx 1.0 -les_nx 100 -dense_region 0.7,0,1.0,0.2 -t_end 12 -output_dir out_l > /dev/null && ${DCFLOW_PYTHON} -c \"import csv
 r = [float(x['mass_dense']) for x in csv.DictReader(open('out_r/diagnostics.csv'))]
 l = [float(x['mass_dense']) for x in csv.DictReader(open('out_l/diagnostics.csv'))]
 d = max(abs(p - q) for p, q in zip(r, l)) / r[0]
 print('mass lost through the outlet:', r[0] - r[-1], 'of', r[0], ' left/right difference', d)
 assert r[-1] < 0.95 * r[0], 'no mass left through the outlet'
-assert len(r) == len(l) and d < 1e-9, 'left and right outlets differ'
+assert len(r) == len(l) and d < 1e-7, 'left and right outlets differ'
 print('1 passed, 0 failed')\"")
 include(verification/droplet.cmake)
 

@@ -27,8 +27,8 @@ public:
     // of the last step, (u^n - u^{n-1}) / dt_old, and at least the buoyancy the dense fluid is given: a wall
     // impact shortens the step, a slumping column is no longer held at the start-up bound (1/29 of the step
     // for water under air, 3.9e-4 s on 5 mm cells at Courant 0.07-0.22). Not the default: a water/air rest,
-    // whose air-side disturbance at the interface grows under either bound, grows much faster at the longer
-    // step.
+    // whose air-side disturbance at the interface grows under either bound (tests/verification/flow.cmake),
+    // grows much faster at the longer step.
     const Scene &sc = *s.scene;
     PetscFunctionBeginUser;
     if (!sc.TwoPhase() || sc.gprime <= 0) PetscFunctionReturn(PETSC_SUCCESS);

@@ -56,6 +56,7 @@ private:
   std::vector<std::unique_ptr<LesEffect>> effects_;
   PhaseField *phase_ = nullptr;
   Vec Ub_[2] = {nullptr, nullptr}, Ubnew_[2] = {nullptr, nullptr}; // right/top outlet velocities
+  Vec Ubold_[2] = {nullptr, nullptr};                              // ... at t^{n-1}
   bool outflow_ = false;
   PetscLogEvent ev_out_ = 0;
   Vec Us_ = nullptr, Vs_ = nullptr, Nu_ = nullptr, Nv_ = nullptr, Pn_ = nullptr, W_ = nullptr;
@@ -97,8 +98,8 @@ PetscErrorCode LesMethod::SetFromOptions() {
       PetscOptionsEList("-les_dt_gravity",
                         "Body-force step limit 0.5 sqrt(dx / a): startup (a = the scene's g', every step; "
                         "default), measured (a = the last step's largest acceleration, at least the "
-                        "applied buoyancy: 2x fewer steps in a dam break; a water/air rest then saturates "
-                        "at 0.27 m/s by t = 6 s, see tests/verification/flow.cmake)",
+                        "applied buoyancy: 2x fewer steps in a dam break; a water/air rest then grows to "
+                        "0.2 m/s by t = 20 s, against 4e-5 m/s, see tests/verification/flow.cmake)",
                         "", dt_gravity_names, 2, dt_gravity_names[dt_gravity_], &dt_gravity_, NULL));
   PetscCall(
       PetscOptionsEList("-les_convection",
@@ -184,8 +185,12 @@ PetscErrorCode LesMethod::SetUp(const Scene &scene) {
       PetscCall(DMCreateGlobalVector(da, &Ub_[k]));
       PetscCall(PetscObjectSetName((PetscObject)Ub_[k], k == 0 ? "u_outlet_right" : "v_outlet_top"));
       PetscCall(VecDuplicate(Ub_[k], &Ubnew_[k]));
+      PetscCall(VecDuplicate(Ub_[k], &Ubold_[k]));
+      PetscCall(
+          PetscObjectSetName((PetscObject)Ubold_[k], k == 0 ? "u_outlet_right_old" : "v_outlet_top_old"));
       PetscCall(DMCreateLocalVector(da, &s_.g.Ubl[k]));
       PetscCall(VecSet(Ub_[k], 0));
+      PetscCall(VecSet(Ubold_[k], 0));
       PetscCall(VecSet(s_.g.Ubl[k], 0));
     }
   PetscCall(LesRegisterAll(scene, &effects_, &phase_));
@@ -209,9 +214,10 @@ PetscErrorCode LesMethod::Destroy() {
   effects_.clear();
   PetscCall(sgsm_.Destroy());
   PetscCall(ppe_.Destroy());
-  for (Vec *v : {&s_.U,    &s_.V,   &s_.P,   &s_.Uold, &s_.Vold,   &s_.Nu_old, &s_.Nv_old,   &Us_,
-                 &Vs_,     &Nu_,    &Nv_,    &Pn_,     &W_,        &s_.Ul,     &s_.Vl,       &s_.Pl,
-                 &s_.RHOl, &s_.MUl, &Ub_[0], &Ub_[1],  &Ubnew_[0], &Ubnew_[1], &s_.g.Ubl[0], &s_.g.Ubl[1]})
+  for (Vec *v :
+       {&s_.U,   &s_.V,   &s_.P,      &s_.Uold,   &s_.Vold,     &s_.Nu_old,   &s_.Nv_old, &Us_,      &Vs_,
+        &Nu_,    &Nv_,    &Pn_,       &W_,        &s_.Ul,       &s_.Vl,       &s_.Pl,     &s_.RHOl,  &s_.MUl,
+        &Ub_[0], &Ub_[1], &Ubnew_[0], &Ubnew_[1], &s_.g.Ubl[0], &s_.g.Ubl[1], &Ubold_[0], &Ubold_[1]})
     PetscCall(VecDestroy(v));
   PetscCall(s_.g.Destroy());
   setup_ = false;
@@ -358,6 +364,35 @@ PetscErrorCode LesMethod::StableDt(DtLimit *lim) {
   PetscFunctionBeginUser;
   PetscCall(s_.g.FillVelocityGhosts(s_.U, s_.V, s_.Ul, s_.Vl));
   PetscCall(MaxRate(s_.g, s_.Ul, s_.Vl, &rate));
+  if (time_ == 0 && s_.have_old) {
+    // Under BDF2 the interface moves with u^n + (w/2) (u^n - u^{n-1}), w = dt / dt_old <= -les_dt_growth
+    // (Step): bound its Courant number too, by |u^n| + (growth/2) |u^n - u^{n-1}| face by face.
+    PetscReal rate_ext;
+    for (int c = 0; c < 2; ++c) {
+      const Vec X = c ? Vs_ : Us_, T = c ? Nv_ : Nu_, Xn = c ? s_.V : s_.U, Xo = c ? s_.Vold : s_.Uold;
+      PetscCall(VecWAXPY(X, -1, Xo, Xn));
+      PetscCall(VecAbs(X));
+      PetscCall(VecCopy(Xn, T));
+      PetscCall(VecAbs(T));
+      PetscCall(VecAXPBY(X, 1, 0.5 * PetscMax(growth_, 1), T));
+    }
+    for (int k = 0; k < 2; ++k) // the same bound on the right/top outlet faces (in the grid's Ubl)
+      if (Ub_[k]) {
+        PetscCall(VecWAXPY(Ubnew_[k], -1, Ubold_[k], Ub_[k]));
+        PetscCall(VecAbs(Ubnew_[k]));
+        PetscCall(VecScale(Ubnew_[k], 0.5 * PetscMax(growth_, 1)));
+        PetscCall(VecCopy(Ub_[k], W_));
+        PetscCall(VecAbs(W_));
+        PetscCall(VecAXPY(Ubnew_[k], 1, W_));
+        PetscCall(DMGlobalToLocal(s_.g.da, Ubnew_[k], INSERT_VALUES, s_.g.Ubl[k]));
+      }
+    PetscCall(s_.g.FillVelocityGhosts(Us_, Vs_, s_.Ul, s_.Vl));
+    PetscCall(MaxRate(s_.g, s_.Ul, s_.Vl, &rate_ext));
+    rate = PetscMax(rate, rate_ext);
+    for (int k = 0; k < 2; ++k)
+      if (Ub_[k]) PetscCall(DMGlobalToLocal(s_.g.da, Ub_[k], INSERT_VALUES, s_.g.Ubl[k]));
+    PetscCall(s_.g.FillVelocityGhosts(s_.U, s_.V, s_.Ul, s_.Vl));
+  }
   if (rate > 0) lim->Min(cfl_ / rate, "cfl");
   for (auto &e : effects_) PetscCall(e->StableDt(s_, lim));
   if (sgsm_.Model() != SgsModel::None && sgsm_.NutMax() > 0 && !s_.viscous_implicit) {
@@ -371,9 +406,31 @@ PetscErrorCode LesMethod::StableDt(DtLimit *lim) {
 
 PetscErrorCode LesMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
   PetscFunctionBeginUser;
-  // 1. Transport with the committed (solenoidal) velocity.
-  PetscCall(s_.g.FillVelocityGhosts(s_.U, s_.V, s_.Ul, s_.Vl));
+  // 1. Transport with a solenoidal velocity: u^n under Euler; under BDF2 the mid-step extrapolation
+  // u^n + (w/2) (u^n - u^{n-1}), w = dt / dt_old, a combination of two projected fields. With u^n, BDF2 for
+  // the velocity and the buoyancy of the transported interface make an interfacial gravity wave grow by
+  // (omega dt)^2 / 4 per radian (a water/air rest grew from round-off to 0.25 m/s in 12 s at dt = 5 ms); with
+  // the extrapolation the pair is neutral, like symplectic Euler for the Euler scheme.
+  const bool extrapolate = time_ == 0 && s_.have_old;
+  if (extrapolate) {
+    const double w = dt / s_.dt_old;
+    PetscCall(VecAXPBYPCZ(Us_, 1 + 0.5 * w, -0.5 * w, 0, s_.U, s_.Uold));
+    PetscCall(VecAXPBYPCZ(Vs_, 1 + 0.5 * w, -0.5 * w, 0, s_.V, s_.Vold));
+    for (int k = 0; k < 2; ++k) // right/top outlets: their faces live in the grid's Ubl (Ubnew_ is free here)
+      if (Ub_[k]) {
+        PetscCall(VecAXPBYPCZ(Ubnew_[k], 1 + 0.5 * w, -0.5 * w, 0, Ub_[k], Ubold_[k]));
+        PetscCall(DMGlobalToLocal(s_.g.da, Ubnew_[k], INSERT_VALUES, s_.g.Ubl[k]));
+      }
+    PetscCall(s_.g.FillVelocityGhosts(Us_, Vs_, s_.Ul, s_.Vl));
+  } else {
+    PetscCall(s_.g.FillVelocityGhosts(s_.U, s_.V, s_.Ul, s_.Vl));
+  }
   for (auto &e : effects_) PetscCall(e->Transport(s_, dt));
+  if (extrapolate) {
+    for (int k = 0; k < 2; ++k)
+      if (Ub_[k]) PetscCall(DMGlobalToLocal(s_.g.da, Ub_[k], INSERT_VALUES, s_.g.Ubl[k]));
+    PetscCall(s_.g.FillVelocityGhosts(s_.U, s_.V, s_.Ul, s_.Vl));
+  }
   // 2. Properties at t^{n+1}.
   PetscCall(Properties(phase_ ? phase_->Fnew : nullptr));
   // 3. Explicit terms at t^n; the sub-grid model adds rho nu_t to the viscosity first.
@@ -444,7 +501,10 @@ PetscErrorCode LesMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
     PetscFunctionReturn(PETSC_SUCCESS);
   }
   for (int k = 0; k < 2; ++k)
-    if (Ub_[k]) PetscCall(VecCopy(Ubnew_[k], Ub_[k]));
+    if (Ub_[k]) {
+      PetscCall(VecCopy(Ub_[k], Ubold_[k]));
+      PetscCall(VecCopy(Ubnew_[k], Ub_[k]));
+    }
   PetscCall(VecCopy(s_.U, s_.Uold));
   PetscCall(VecCopy(s_.V, s_.Vold));
   PetscCall(VecCopy(Us_, s_.U));
@@ -583,8 +643,11 @@ PetscErrorCode LesMethod::Checkpoint(PetscViewer h5) {
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "les_have_old", PETSC_BOOL, &s_.have_old));
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "les_parity", PETSC_INT, &s_.parity));
   for (Vec v : {s_.U, s_.V, s_.P, s_.Uold, s_.Vold, s_.Nu_old, s_.Nv_old}) PetscCall(VecView(v, h5));
-  for (Vec v : Ub_)
-    if (v) PetscCall(VecView(v, h5));
+  for (int k = 0; k < 2; ++k)
+    if (Ub_[k]) {
+      PetscCall(VecView(Ub_[k], h5));
+      PetscCall(VecView(Ubold_[k], h5));
+    }
   if (phase_) PetscCall(VecView(phase_->F, h5));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -605,6 +668,7 @@ PetscErrorCode LesMethod::Restart(PetscViewer h5) {
   for (int k = 0; k < 2; ++k)
     if (Ub_[k]) {
       PetscCall(VecLoad(Ub_[k], h5));
+      PetscCall(VecLoad(Ubold_[k], h5));
       PetscCall(DMGlobalToLocal(s_.g.da, Ub_[k], INSERT_VALUES, s_.g.Ubl[k]));
     }
   if (phase_) {

@@ -19,12 +19,13 @@ dcflow_test(verification_rest_salt "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_D
 
 # The same at density ratio ~830: water 1000 kg/m^3 (nu 1e-6) under air 1.2 kg/m^3 (nu 1.5e-5, as in
 # dam_break.opts). The adaptive step (the start-up gravity limit 0.5 sqrt(dx / g') = 3.9e-4 s,
-# src/les/gravity.cpp) for t_end = 1 s, 2556 steps. Known defect (issue 6): this rest is not stable for long at
-# any step. An air-side disturbance in the row above the interface grows: under the default limit from 3e-11 m/s
-# to 9e-10 m/s by t = 6 s (e-folding in ~1.8 s); with a fixed dt = 0.0035, 0.005, 0.0075 or 0.01 s it e-folds in
-# 0.5-0.7 s, to 0.24-0.27 m/s by t = 12 s or a CFL blow-up; under -les_dt_gravity measured (steps of 0.011 s at
-# rest) it reaches 0.13 m/s at t = 5.4 s. (Measured 80 x 40, 1 rank, 2026-12-13.) So the fixed step of the salt
-# case is not used. ~6 s.
+# src/les/gravity.cpp) for t_end = 1 s, 2556 steps. Known defect (issue 6): this rest is not stable for long. Until
+# 2026-12-13 the interface moved with u^n while BDF2 advanced the velocity, which makes an interfacial gravity wave
+# grow by (omega dt)^2 / 4 per radian: from round-off to 0.24-0.27 m/s by t = 12 s at a fixed dt of 3.5-10 ms.
+# With the mid-step extrapolated transport velocity (src/les/les_method.cpp) that is gone (1.5e-6 m/s at 12 s,
+# dt = 10 ms), but a slower growth that does not depend on dt remains, also under -les_time euler: e-folding in
+# ~1.4 s, to 3.7e-5 m/s at t = 20 s under the default limit and 0.22 m/s under -les_dt_gravity measured (80 x 40,
+# 1 rank). So the fixed step of the salt case is not used. ~6 s.
 dcflow_test(verification_rest_air "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_DIR}/check_rest.py
             ${DCFLOW} "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/rest_air -n 2 -- ${REST}
             -dense_rho 1000 -dense_nu 1e-6 -ambient_rho 1.2 -ambient_nu 1.5e-5 -t_end 1)
