@@ -153,7 +153,7 @@ dcflow_test(stability_sph_rest_salt_1e4 "stability;mpi2" ${DCTEST} run --dcflow 
             -sph_buoyancy stratified -t_end 222)
 # Internal seiche (scenes/internal_seiche.opts, the LES test of tests/verification/flow.cmake), dx = 5 mm (3 200
 # particles), 2 ranks, 27 s: the period within 10 % of linear theory (Lamb 1932: T = 10.59 s). Measured +6.1 %
-# with -sph_buoyancy stratified (+8.4 % with -sph_buoyancy reduced; the LES 80 x 40 gets +1.9 %). The ISPH damps the
+# with -sph_buoyancy stratified (+8.4 % with -sph_buoyancy reduced; the LES 80 x 40 gets +1.5 %). The ISPH damps the
 # swing to 1/5 in 2.5 periods (the LES keeps it): the shifting that keeps the particles ordered also diffuses the
 # interface (without it, -13.6 % and irregular). With the buoyancy halved in src/sph/gravity.cpp: +52 %.
 dcflow_test(verification_seiche_sph "verification;mpi2" ${DCFLOW_PYTHON}

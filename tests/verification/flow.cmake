@@ -33,7 +33,8 @@ dcflow_test(verification_rest_air "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_DI
 # Internal seiche (petsc_options/scenes/internal_seiche.opts): two 0.1 m layers, 1012 under 998, released from a
 # 5 mm step in the interface; the period of the dense fluid's centre-of-mass swing against the linear theory of
 # two layers under a rigid lid (Lamb 1932, art. 231: T = 10.59 s), within 5 %. 80 x 40 cells, 2 ranks, 27 s
-# (two and a half periods): measured +1.9 %, the swing undamped. With the buoyancy halved in src/les/gravity.cpp it
+# (two and a half periods): measured +1.5 % (+1.9 % before the interface moved with the mid-step velocity), the
+# swing undamped. With the buoyancy halved in src/les/gravity.cpp it
 # fails at +43.9 % (T ~ 1 / sqrt(g')): the flat rest above cannot see a wrong buoyancy, this does. ~3 s.
 dcflow_test(verification_seiche_les "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_DIR}/check_seiche.py ${DCFLOW}
             "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/seiche_les -n 2 --tol 0.05 --
