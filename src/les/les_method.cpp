@@ -161,6 +161,9 @@ PetscErrorCode LesMethod::SetUp(const Scene &scene) {
   s_.scene = &scene;
   s_.viscous_implicit = viscous_ == 1 ? PETSC_TRUE : PETSC_FALSE;
   s_.gravity_dt_measured = dt_gravity_ == 1 ? PETSC_TRUE : PETSC_FALSE;
+  DcCheckInput(dt_gravity_ == 0 || scene.effects.Has("gravity"),
+               "option -les_dt_gravity measured: needs effect gravity in -effects (-effects %s)",
+               scene.effects.Joined().c_str());
   DcCheckInput(viscous_ == 0 || scene.effects.Has("viscosity"),
                "option -les_viscous implicit: needs effect viscosity in -effects (-effects %s)",
                scene.effects.Joined().c_str());
