@@ -145,6 +145,15 @@ PetscErrorCode Ppe::Solve(const Particles &P, const PpeSystem &s, std::vector<do
   *ok = true;
   if (type == Explicit) {
     PetscCall(SolveExplicit(P, s, p, its, residual));
+    if (*residual > rtol) {
+      capped_residual = std::max(capped_residual, *residual);
+      if (capped++ == 0)
+        PetscCall(PetscPrintf(P.comm,
+                              "dcflow: warning: the explicit PPE stopped at -sph_explicit_max_it %d with "
+                              "||r||/||b|| %.3g above -sph_explicit_rtol %.3g (all such steps are counted in "
+                              "summary.json: sph_explicit_capped_steps)\n",
+                              (int)max_it, *residual, rtol));
+    }
     if (!std::isfinite(*residual)) {
       *ok = false;
       *what =
@@ -213,8 +222,13 @@ PetscErrorCode Ppe::SolveExplicit(const Particles &P, const PpeSystem &s, std::v
   // A consistent right-hand side for a closed box (the constants are the null space).
   std::vector<double> rhs(s.rhs.begin(), s.rhs.begin() + n);
   if (s.singular) PetscCall(RemoveSolvedMean(P.comm, s, n, rhs.data()));
+  // ||b|| over the solved rows only: a Dirichlet row's right-hand side is diag * p_fixed (walls, the free
+  // surface), which the residual never includes. Counted in, it made ||r||/||b|| small while the interior was
+  // far from converged (2-15 sweeps a step to "1e-4" in the lock exchange, whose front then lagged the
+  // assembled PPE's by up to 18 %).
   double bl = 0, bn;
-  for (PetscInt a = 0; a < n; ++a) bl += rhs[a] * rhs[a];
+  for (PetscInt a = 0; a < n; ++a)
+    if (!s.dirichlet[a]) bl += rhs[a] * rhs[a];
   PetscCallMPI(MPI_Allreduce(&bl, &bn, 1, MPI_DOUBLE, MPI_SUM, P.comm));
   bn = std::sqrt(bn);
   for (PetscInt a = 0; a < n; ++a)

@@ -64,6 +64,10 @@ public:
   PetscInt max_it = 2000;
   double rtol = 1e-6, omega = 1.0;
   PetscBool monitor = PETSC_FALSE;
+  // Explicit PPE: steps whose sweeps stopped at -sph_explicit_max_it above -sph_explicit_rtol, and the
+  // largest relative residual left (reported in summary.json).
+  PetscInt capped = 0;
+  double capped_residual = 0;
 
 private:
   KSP ksp_ = nullptr;

@@ -1107,6 +1107,8 @@ void SphMethod::Describe(Json *j) const {
   j->Int("particles", (long long)n_fluid_).Int("wall_particles", (long long)n_wall_);
   j->Num("sph_dx", ex_).Num("sph_h", h_).Str("sph_kernel", kernel_names[kernel_]);
   j->Str("sph_ppe", ppe_.TypeName()).Str("sph_pressure_gradient", grad_names[grad_]);
+  if (ppe_.type == Ppe::Explicit)
+    j->Num("sph_explicit_capped_steps", ppe_.capped).Num("sph_explicit_worst_residual", ppe_.capped_residual);
   j->Str("sph_buoyancy", buoyancy_names[buoyancy_]).Num("sph_cfl", cfl_);
   j->Num("sph_shift", shift_)
       .Int("sph_search_every", search_every_)

@@ -16,6 +16,7 @@ from dctest import check_args, check_parser, fail, ok, read_diag, run  # noqa: E
 
 ap = check_parser(__doc__)
 ap.add_argument("--rtol", type=float, default=1e-6)
+ap.add_argument("--explicit-rtol", default="1e-10", help="-sph_explicit_rtol of the explicit solve")
 a, opts = check_args(ap)
 
 
@@ -31,7 +32,7 @@ def solve(tag, extra):
 
 
 ia, pa, ka, itsa = solve("assembled", ["-sph_ppe", "assembled", "-ppe_ksp_rtol", "1e-12"])
-ie, pe, ke, itse = solve("explicit", ["-sph_ppe", "explicit", "-sph_explicit_rtol", "1e-10",
+ie, pe, ke, itse = solve("explicit", ["-sph_ppe", "explicit", "-sph_explicit_rtol", a.explicit_rtol,
                                     "-sph_explicit_max_it", "200000"])
 assert (ia == ie).all()
 scale = np.max(np.abs(pa))

@@ -31,6 +31,12 @@ dcflow_test(verification_sph_ppe "verification;mpi2" ${DCFLOW_PYTHON} ${CMAKE_CU
             ${DCFLOW} "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/sph_ppe -n 2 --rtol 1e-6 -- -method sph
             -scene tank -domain_lx 0.1 -domain_ly 0.1 -dense_region 0,0,0.1,0.08 -ambient_rho 0 -dense_rho 1000
             -gravity 9.81 -effects gravity,interface -sph_dx 0.005 -t_end 1)
+# The same on a moving lock exchange (restarted at t = 3 s from an assembled run, dx = 1 cm), where the walls' fixed
+# rows enter the system: explicit sweeps to -sph_explicit_rtol 1e-6 match the assembled pressure to 2.2e-5 of
+# max |p| (bar 4e-5). With the fixed rows' right-hand sides counted in ||b|| (the stopping test before 2026-12-13)
+# the sweeps stopped early, at 8.0e-5.
+string(REPLACE ";" " " SPH_LOCK_STR "${SPH_LOCK}")
+dcflow_test(verification_sph_ppe_moving "verification;mpi2" sh -c "${MPIRUN_STR} -n 2 ${DCFLOW} ${SPH_LOCK_STR} -sph_dx 0.01 -t_end 3 -output_dir sph_ppe_prep > /dev/null && ${DCFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sph/check_ppe.py ${DCFLOW} \"${MPIRUN_STR}\" ${CMAKE_CURRENT_BINARY_DIR}/sph_ppe_moving -n 2 --rtol 4e-5 --explicit-rtol 1e-6 -- ${SPH_LOCK_STR} -sph_dx 0.01 -t_end 10 -restart sph_ppe_prep/checkpoint.h5")
 # The pressure level of a hydrostatic tank (scenes/hydrostatic_tank.opts, dx = 5 mm): the time-mean bed pressure
 # over t in [0.2, 1] s against rho g (H - dx/2), in [0.95, 1.30]. Measured here 1.17 (the tank is not at rest
 # yet: issue 4); with the Colagrossi gradient halved 1.94, which no front-based test notices.
