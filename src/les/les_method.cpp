@@ -67,11 +67,17 @@ private:
   PetscErrorCode Destroy();
   PetscErrorCode InitialTaylorGreen();
   PetscErrorCode Outflow(PetscReal dt, Vec Us, Vec Vs);
-  // Undo what a failed step changed outside its work vectors (the outlet ghosts, the properties).
-  PetscErrorCode Rollback() {
+  // The grid's right/top outlet ghosts (Ubl) from the committed outlet velocities Ub_.
+  PetscErrorCode RestoreOutletGhosts() {
     PetscFunctionBeginUser;
     for (int k = 0; k < 2; ++k)
       if (Ub_[k]) PetscCall(DMGlobalToLocal(s_.g.da, Ub_[k], INSERT_VALUES, s_.g.Ubl[k]));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  // Undo what a failed step changed outside its work vectors (the outlet ghosts, the properties).
+  PetscErrorCode Rollback() {
+    PetscFunctionBeginUser;
+    PetscCall(RestoreOutletGhosts());
     PetscCall(Properties(phase_ ? phase_->F : nullptr));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
@@ -370,30 +376,29 @@ PetscErrorCode LesMethod::StableDt(DtLimit *lim) {
   if (time_ == 0 && s_.have_old) {
     // Under BDF2 the interface moves with u^n + (w/2) (u^n - u^{n-1}), w = dt / dt_old <= -les_dt_growth
     // (Step): bound its Courant number too, by |u^n| + (growth/2) |u^n - u^{n-1}| face by face.
-    PetscReal rate_ext;
-    for (int c = 0; c < 2; ++c) {
-      const Vec X = c ? Vs_ : Us_, T = c ? Nv_ : Nu_, Xn = c ? s_.V : s_.U, Xo = c ? s_.Vold : s_.Uold;
-      PetscCall(VecWAXPY(X, -1, Xo, Xn));
-      PetscCall(VecAbs(X));
+    // Out = |Xn| + c |Xn - Xo| (T: work).
+    const double c = 0.5 * PetscMax(growth_, 1);
+    auto bound = [c](Vec Out, Vec Xn, Vec Xo, Vec T) {
+      PetscFunctionBeginUser;
+      PetscCall(VecWAXPY(Out, -1, Xo, Xn));
+      PetscCall(VecAbs(Out));
       PetscCall(VecCopy(Xn, T));
       PetscCall(VecAbs(T));
-      PetscCall(VecAXPBY(X, 1, 0.5 * PetscMax(growth_, 1), T));
-    }
+      PetscCall(VecAXPBY(Out, 1, c, T));
+      PetscFunctionReturn(PETSC_SUCCESS);
+    };
+    PetscReal rate_ext;
+    PetscCall(bound(Us_, s_.U, s_.Uold, Nu_));
+    PetscCall(bound(Vs_, s_.V, s_.Vold, Nv_));
     for (int k = 0; k < 2; ++k) // the same bound on the right/top outlet faces (in the grid's Ubl)
       if (Ub_[k]) {
-        PetscCall(VecWAXPY(Ubnew_[k], -1, Ubold_[k], Ub_[k]));
-        PetscCall(VecAbs(Ubnew_[k]));
-        PetscCall(VecScale(Ubnew_[k], 0.5 * PetscMax(growth_, 1)));
-        PetscCall(VecCopy(Ub_[k], W_));
-        PetscCall(VecAbs(W_));
-        PetscCall(VecAXPY(Ubnew_[k], 1, W_));
+        PetscCall(bound(Ubnew_[k], Ub_[k], Ubold_[k], W_));
         PetscCall(DMGlobalToLocal(s_.g.da, Ubnew_[k], INSERT_VALUES, s_.g.Ubl[k]));
       }
     PetscCall(s_.g.FillVelocityGhosts(Us_, Vs_, s_.Ul, s_.Vl));
     PetscCall(MaxRate(s_.g, s_.Ul, s_.Vl, &rate_ext));
     rate = PetscMax(rate, rate_ext);
-    for (int k = 0; k < 2; ++k)
-      if (Ub_[k]) PetscCall(DMGlobalToLocal(s_.g.da, Ub_[k], INSERT_VALUES, s_.g.Ubl[k]));
+    PetscCall(RestoreOutletGhosts());
     PetscCall(s_.g.FillVelocityGhosts(s_.U, s_.V, s_.Ul, s_.Vl));
   }
   if (rate > 0) lim->Min(cfl_ / rate, "cfl");
@@ -416,12 +421,12 @@ PetscErrorCode LesMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
   // the extrapolation the pair is neutral, like symplectic Euler for the Euler scheme.
   const bool extrapolate = time_ == 0 && s_.have_old;
   if (extrapolate) {
-    const double w = dt / s_.dt_old;
-    PetscCall(VecAXPBYPCZ(Us_, 1 + 0.5 * w, -0.5 * w, 0, s_.U, s_.Uold));
-    PetscCall(VecAXPBYPCZ(Vs_, 1 + 0.5 * w, -0.5 * w, 0, s_.V, s_.Vold));
+    const double w = dt / s_.dt_old, a = 1 + 0.5 * w, b = -0.5 * w;
+    PetscCall(VecAXPBYPCZ(Us_, a, b, 0, s_.U, s_.Uold));
+    PetscCall(VecAXPBYPCZ(Vs_, a, b, 0, s_.V, s_.Vold));
     for (int k = 0; k < 2; ++k) // right/top outlets: their faces live in the grid's Ubl (Ubnew_ is free here)
       if (Ub_[k]) {
-        PetscCall(VecAXPBYPCZ(Ubnew_[k], 1 + 0.5 * w, -0.5 * w, 0, Ub_[k], Ubold_[k]));
+        PetscCall(VecAXPBYPCZ(Ubnew_[k], a, b, 0, Ub_[k], Ubold_[k]));
         PetscCall(DMGlobalToLocal(s_.g.da, Ubnew_[k], INSERT_VALUES, s_.g.Ubl[k]));
       }
     PetscCall(s_.g.FillVelocityGhosts(Us_, Vs_, s_.Ul, s_.Vl));
@@ -430,8 +435,7 @@ PetscErrorCode LesMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
   }
   for (auto &e : effects_) PetscCall(e->Transport(s_, dt));
   if (extrapolate) {
-    for (int k = 0; k < 2; ++k)
-      if (Ub_[k]) PetscCall(DMGlobalToLocal(s_.g.da, Ub_[k], INSERT_VALUES, s_.g.Ubl[k]));
+    PetscCall(RestoreOutletGhosts());
     PetscCall(s_.g.FillVelocityGhosts(s_.U, s_.V, s_.Ul, s_.Vl));
   }
   // 2. Properties at t^{n+1}.
