@@ -29,6 +29,12 @@ dcflow_test(verification_rest_salt "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_D
 dcflow_test(verification_rest_air "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_DIR}/check_rest.py
             ${DCFLOW} "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/rest_air -n 2 -- ${REST}
             -dense_rho 1000 -dense_nu 1e-6 -ambient_rho 1.2 -ambient_nu 1.5e-5 -t_end 1)
+# The interface's transport velocity under BDF2: the water/air rest at a fixed dt = 5 ms for 8 s stays below
+# 1e-5 m/s (measured 4.5e-8 on 2 ranks). With the interface moved by u^n instead of the mid-step extrapolation
+# (before 2380405) the interfacial gravity waves grow to 6.1e-4 m/s by then. ~7 s.
+dcflow_test(stability_rest_air_fixed_dt "stability;mpi2" ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}"
+            -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/rest_air_dt --expect diag.u_max.max=0,1e-5 -- ${REST}
+            -dense_rho 1000 -dense_nu 1e-6 -ambient_rho 1.2 -ambient_nu 1.5e-5 -t_end 8 -dt 0.005)
 
 # Internal seiche (petsc_options/scenes/internal_seiche.opts): two 0.1 m layers, 1012 under 998, released from a
 # 5 mm step in the interface; the period of the dense fluid's centre-of-mass swing against the linear theory of
