@@ -2,11 +2,17 @@
 """VOF-LES cost per step: time per step and per cell-step, the split between its parts from -log_view, PPE
 iterations per step and memory per cell, for each grid and rank count; strong-scaling speed-up.
 
-  bench/les_bench.py [--grids 1500x300,750x150] [--ranks 1,2] [--steps 40] [--tag NAME] [-- extra dcflow options]
+  bench/les_bench.py [--grids 1500x300,750x150] [--ranks 1,2] [--steps 40] [--repeat 1] [--tag NAME]
+                     [-- extra dcflow options]
 
 Runs the lock exchange (petsc_options/scenes/lock_exchange.opts, methods/les.opts) from rest for --steps steps
 after --warmup steps ... (the first steps include the solver set-up); writes bench/results/les_bench[_TAG].csv and
 .md with the machine line. The rank list is free, so the same script runs on a cluster (set MPIEXEC).
+
+--repeat R runs every rank count R times, interleaved (1, 2, 1, 2, ...), and reports the fastest run of each
+(its -log_view split too), with the median and the slowest beside it: on a shared VM the neighbours only ever
+add time, and the same step times have come out 290-425 ms on one rank within ten minutes. The speed-up is
+given from the fastest runs and from the medians.
 """
 import argparse, os
 from benchlib import DCFLOW, MPIEXEC, add_speedups, event_fractions, machine, parse, results_path, run_timed, write_csv
@@ -16,6 +22,7 @@ ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDe
 ap.add_argument("--grids", default="1500x300")
 ap.add_argument("--ranks", default="1,2")
 ap.add_argument("--steps", type=int, default=40)
+ap.add_argument("--repeat", type=int, default=1)
 ap.add_argument("--tag", default="")
 ap.add_argument("--scene", default="lock_exchange")
 ap.add_argument("--method", default="les")
@@ -27,35 +34,56 @@ os.makedirs(work, exist_ok=True)
 
 PARTS = ["PPESolve", "PPEAssemble", "VOFAdvect", "MomConvect", "Viscosity", "MomSolve", "SGSModel", "Gravity",
          "SurfaceTension", "Curvature", "Diffusion", "Outflow"]
+def run_one(grid, nx, ny, n, rep):
+    """One run of grid on n ranks: its row (time per step, split, PPE iterations, memory)."""
+    out = os.path.join(work, f"les_{nx}x{ny}_n{n}{a.tag}")
+    log = out + "_log.csv"
+    cmd = mpiexec + ["-n", str(n), dcflow, "-options_file", f"{root}/petsc_options/scenes/{a.scene}.opts",
+                     "-options_file", f"{root}/petsc_options/methods/{a.method}.opts", "-les_nx", str(nx),
+                     "-les_ny", str(ny), "-max_steps", str(a.steps), "-output_dir", out,
+                     "-log_view", f":{log}:ascii_csv"] + extra
+    t, s, d = run_timed(cmd, out, log)
+    its = [float(x["ppe_iterations"]) for x in d[1:]]
+    step = t[("Step", "summary")] / a.steps
+    row = {"grid": grid, "cells": nx * ny, "ranks": n, "steps": a.steps, "s_per_step": step,
+           "us_per_cell_step": 1e6 * step / (nx * ny), "core_us_per_cell_step": 1e6 * step * n / (nx * ny),
+           "ppe_its_mean": sum(its) / len(its), "ppe_its_max": max(its),
+           "setup_s": t[("Setup", "summary")], "mem_bytes_per_cell": s.get("memory_max_bytes", 0) / (nx * ny),
+           "petsc_version": s.get("petsc_version", "?").strip()}
+    row.update(event_fractions(t, PARTS + ["PCSetUp", "KSPSolve"]))
+    print(f"  {grid} on {n} (run {rep + 1} of {a.repeat}): {step * 1e3:.2f} ms/step, "
+          f"{row['us_per_cell_step']:.3f} us/cell-step, PPE {row['ppe_its_mean']:.1f} its, "
+          f"{row['mem_bytes_per_cell']:.0f} B/cell", flush=True)
+    return row
+
+
 rows = []
 for grid in a.grids.split(","):
     nx, ny = (int(v) for v in grid.split("x"))
-    for n in (int(r) for r in a.ranks.split(",")):
-        out = os.path.join(work, f"les_{nx}x{ny}_n{n}{a.tag}")
-        log = out + "_log.csv"
-        cmd = mpiexec + ["-n", str(n), dcflow, "-options_file", f"{root}/petsc_options/scenes/{a.scene}.opts",
-                         "-options_file", f"{root}/petsc_options/methods/{a.method}.opts", "-les_nx", str(nx),
-                         "-les_ny", str(ny), "-max_steps", str(a.steps), "-output_dir", out,
-                         "-log_view", f":{log}:ascii_csv"] + extra
-        t, s, d = run_timed(cmd, out, log)
-        its = [float(x["ppe_iterations"]) for x in d[1:]]
-        step = t[("Step", "summary")] / a.steps
-        row = {"grid": grid, "cells": nx * ny, "ranks": n, "steps": a.steps, "s_per_step": step,
-               "us_per_cell_step": 1e6 * step / (nx * ny), "core_us_per_cell_step": 1e6 * step * n / (nx * ny),
-               "ppe_its_mean": sum(its) / len(its), "ppe_its_max": max(its),
-               "setup_s": t[("Setup", "summary")], "mem_bytes_per_cell": s.get("memory_max_bytes", 0) / (nx * ny)}
-        row.update(event_fractions(t, PARTS + ["PCSetUp", "KSPSolve"]))
-        rows.append(row)
-        print(f"  {grid} on {n}: {step * 1e3:.2f} ms/step, {row['us_per_cell_step']:.3f} us/cell-step, PPE "
-              f"{row['ppe_its_mean']:.1f} its, {row['mem_bytes_per_cell']:.0f} B/cell", flush=True)
+    runs = {}
+    for rep in range(a.repeat):
+        for n in (int(r) for r in a.ranks.split(",")):
+            runs.setdefault(n, []).append(run_one(grid, nx, ny, n, rep))
+    for n, rs in runs.items():
+        times = sorted(r["s_per_step"] for r in rs)
+        k = len(times) // 2
+        best = dict(min(rs, key=lambda r: r["s_per_step"]))
+        best["repeats"] = len(rs)
+        best["s_per_step_median"] = times[k] if len(times) % 2 else 0.5 * (times[k - 1] + times[k])
+        best["s_per_step_max"] = times[-1]
+        rows.append(best)
+version = rows[-1]["petsc_version"]
 
 add_speedups(rows, lambda r: r["grid"])
+for r in rows:
+    base = min((q for q in rows if q["grid"] == r["grid"]), key=lambda q: q["ranks"])
+    r["speedup_median"] = base["s_per_step_median"] / r["s_per_step_median"] * base["ranks"]
 
 name = results_path("les_bench", a.tag)
-write_csv(name + ".csv", rows, [f"machine: {machine()}; PETSc {s.get('petsc_version', '?').strip()}",
+write_csv(name + ".csv", rows, [f"machine: {machine()}; PETSc {version}",
                                  f"command: bench/les_bench.py {' '.join(argv)}"])
 with open(name + ".md", "w") as f:
-    f.write(f"Machine: {machine()}; {s.get('petsc_version', '?').strip()}\n\n")
+    f.write(f"Machine: {machine()}; {version}\n\n")
     f.write("| grid | ranks | ms/step | µs/cell-step | core-µs/cell-step | speed-up | PPE its | PPE solve | PPE PC set-up "
             "| VOF | convection | viscous | SGS | B/cell |\n|" + "---|" * 14 + "\n")
     for r in rows:
@@ -64,4 +92,11 @@ with open(name + ".md", "w") as f:
                 f"{100 * r['frac_KSPSolve']:.0f} % | {100 * r['frac_PCSetUp']:.0f} % | {100 * r['frac_VOFAdvect']:.0f} % | "
                 f"{100 * r['frac_MomConvect']:.0f} % | {100 * (r['frac_Viscosity'] + r['frac_MomSolve']):.0f} % | "
                 f"{100 * r['frac_SGSModel']:.0f} % | {r['mem_bytes_per_cell']:.0f} |\n")
+    if a.repeat > 1:
+        f.write(f"\nEach row above is the fastest of {a.repeat} interleaved runs (its split too); the median "
+                "and the slowest:\n\n| grid | ranks | fastest ms/step | median | slowest | speed-up (fastest) | speed-up (median) |\n"
+                "|---|---|---|---|---|---|---|\n")
+        for r in rows:
+            f.write(f"| {r['grid']} | {r['ranks']} | {1e3 * r['s_per_step']:.1f} | {1e3 * r['s_per_step_median']:.1f} | "
+                    f"{1e3 * r['s_per_step_max']:.1f} | {r['speedup']:.2f} | {r['speedup_median']:.2f} |\n")
 print(f"bench: wrote {name}.csv and {name}.md")
