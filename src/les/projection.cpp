@@ -2,6 +2,7 @@
 #include "common/log.hpp"
 #include "common/options.hpp"
 #include "les/momentum.hpp"
+#include <string>
 
 namespace dcflow {
 
@@ -14,6 +15,30 @@ PetscErrorCode Projection::SetUp(const LesGrid &g, Vec RHOl) {
   PetscCall(DMCreateGlobalVector(g.dap, &b_));
   PetscCall(VecDuplicate(b_, &x_));
   PetscCall(PpeKspCreate(PETSC_COMM_WORLD, &ksp_));
+  // BoomerAMG's smoother here: Chebyshev (hypre relax type 16), unless the command line names one. On the
+  // 1500 x 300 lock exchange it needs the same 5.1 iterations per step on 1 and 2 ranks, where hypre's
+  // default hybrid symmetric Gauss-Seidel / Jacobi (Jacobi across the rank boundary) needs 5.1 and 5.5, and
+  // it is faster on both: 245 / 135 against 276-288 / 160-164 ms per step
+  // (bench/results/les_bench_1500_cheby.md).
+  {
+    PC pc;
+    PetscBool hypre, user = PETSC_FALSE;
+    PetscCall(KSPGetPC(ksp_, &pc));
+    PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCHYPRE, &hypre));
+    for (const char *o :
+         {"-ppe_pc_hypre_boomeramg_relax_type_all", "-ppe_pc_hypre_boomeramg_relax_type_down",
+          "-ppe_pc_hypre_boomeramg_relax_type_up", "-ppe_pc_hypre_boomeramg_relax_type_coarse"}) {
+      PetscBool set;
+      PetscCall(PetscOptionsHasName(NULL, NULL, o, &set));
+      user = (PetscBool)(user || set);
+    }
+    const char *htype = nullptr;
+    if (hypre) PetscCall(PCHYPREGetType(pc, &htype));
+    if (hypre && !user && htype && std::string(htype) == "boomeramg") {
+      PetscCall(PetscOptionsSetValue(NULL, "-ppe_pc_hypre_boomeramg_relax_type_all", "Chebyshev"));
+      PetscCall(PCSetFromOptions(pc));
+    }
+  }
   PetscCall(OptionCheckReal("-les_ppe_reuse_growth"));
   PetscOptionsBegin(PETSC_COMM_WORLD, NULL, "VOF-LES pressure solve", "LES");
   PetscCall(PetscOptionsBool("-les_ppe_reuse_pc",
