@@ -2,11 +2,12 @@
 """Static droplet: surface tension (src/les/surface_tension.cpp) holds a circular drop at rest.
 
   check_droplet.py DCFLOW "MPIEXEC ..." OUTDIR [-n 2] --scene static_droplet.opts --reference CSV
-                   --case 32:5 [--case 64:1 ...]
+                   --case 32:7.8:10000 [--case 64:1 ...]
 
 The scene (petsc_options/scenes/static_droplet.opts) is Basilisk's src/test/spurious.c (Popinet 2009, J. Comput.
 Phys. 228:5838): a disc of diameter D = 0.8, equal densities rho = 1, sigma = 1, La = sigma rho D / mu^2 = 12000,
-slip walls. Each --case N:T runs N x N cells to t = T on -n ranks with the adaptive step.
+slip walls. Each --case N:T[:S] runs N x N cells to t = T on -n ranks with the adaptive step, and with S it
+also checks that the run took at least S steps (issue 6: a static drop stays round for 10^4 steps).
 
 Exact solution: rest, with the Laplace jump p_in - p_out = sigma / R = 2.5 (2D). The reference CSV
 (tests/data/static_droplet_basilisk_spurious.csv, from Basilisk's spurious.ref) gives Basilisk's numbers for
@@ -23,7 +24,7 @@ Checks per case (each counted):
   (b) spurious currents: Ca = max|u| sqrt(D/sigma) at t = T below CA_MAX[N], and u_max decayed: its last value
       below its maximum over the run (diagnostics.csv u_max, every step) by DECAY_MIN[N]. Basilisk's Ca
       (2.5e-15 at LEVEL 5, La 12000) is after t = D^2/mu = 78 (its other levels: until f is stationary to
-      1e-10), ours after T = 5 (N = 32) or 1 (N = 64); it is printed next to ours, not asserted. The bounds are measured (2 ranks, adaptive step), see the table below.
+      1e-10), ours after T = 7.8 (N = 32, 10 113 steps; 2.30e-7) or 1 (N = 64); it is printed next to ours, not asserted. The bounds are measured (2 ranks, adaptive step), see the table below.
   (c) the drop stays round: mean |f(T) - f(0)| over the box <= 4 x Basilisk's shape_err_avg at LEVEL log2 N
       (match or beat Basilisk at the same resolution, per unit interface length; Basilisk's is at its end time).
       Measured 0.28 of that bar at N = 32 and N = 64; 4.36e-5 at t = 5 and 4.38e-5 at t = 20 (N = 32), so the
@@ -65,7 +66,8 @@ def main():
     ap.add_argument("-n", type=int, default=2)
     ap.add_argument("--scene", required=True)
     ap.add_argument("--reference", required=True)
-    ap.add_argument("--case", action="append", required=True, help="N:T, N cells each way to t = T")
+    ap.add_argument("--case", action="append", required=True,
+                    help="N:T[:S], N cells each way to t = T (and at least S steps)")
     ap.add_argument("opts", nargs="*", help="more dcflow options (after --)")
     a = ap.parse_args()
     ref = reference(a.reference)
@@ -77,7 +79,9 @@ def main():
         passed, failed = passed + bool(ok), failed + (not ok)
 
     for case in a.case:
-        n, t_end = int(case.split(":")[0]), float(case.split(":")[1])
+        parts = case.split(":")
+        n, t_end = int(parts[0]), float(parts[1])
+        min_steps = int(parts[2]) if len(parts) > 2 else 0
         out = os.path.join(a.out, f"n{n}")
         if os.path.isdir(out):
             shutil.rmtree(out)
@@ -115,6 +119,8 @@ def main():
             f1, p1 = np.squeeze(np.asarray(hf["f"])), np.squeeze(np.asarray(hf["p"]))
         print(f"{int(s['steps'])} steps, snapshots at t = {snaps[0]['t']} and {snaps[-1]['t']}, "
               f"mass change {abs(d['mass_dense'][-1] / d['mass_dense'][0] - 1):.2e}")
+        if min_steps:
+            check(int(s["steps"]) >= min_steps, f"(d) {int(s['steps'])} steps >= {min_steps}")
 
         # (a) Laplace jump.
         dp = float(p1[f1 > 0.999].mean() - p1[f1 < 0.001].mean())

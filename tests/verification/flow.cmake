@@ -22,10 +22,13 @@ dcflow_test(verification_rest_salt "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_D
 # src/les/gravity.cpp) for t_end = 1 s, 2556 steps. Known defect (issue 6): this rest is not stable for long. Until
 # 2026-12-13 the interface moved with u^n while BDF2 advanced the velocity, which makes an interfacial gravity wave
 # grow by (omega dt)^2 / 4 per radian: from round-off to 0.24-0.27 m/s by t = 12 s at a fixed dt of 3.5-10 ms.
-# With the mid-step extrapolated transport velocity (src/les/les_method.cpp) that is gone (1.5e-6 m/s at 12 s,
-# dt = 10 ms), but a slower growth that does not depend on dt remains, also under -les_time euler: e-folding in
-# ~1.4 s, to 3.7e-5 m/s at t = 20 s under the default limit and 0.22 m/s under -les_dt_gravity measured (80 x 40,
-# 1 rank). So the fixed step of the salt case is not used. ~6 s.
+# With the mid-step extrapolated transport velocity (src/les/les_method.cpp) that is gone, but a growth from the
+# round-off seed that e-folds in ~1.4 s remains (80 x 40, 1 rank). It does not depend on the convection scheme
+# (upwind grows too) or on the time scheme (Euler too). The PPE sets only the seed: with -ppe_ksp_rtol 1e-10,
+# u_max reaches 0.27 m/s by t = 32 s; at the default 1e-8, 3.7e-5 m/s at t = 20 s under hybrid SOR smoothing; under
+# the Chebyshev default, 5.7e-10 at 20 s and 0.28 m/s by 56 s. Slower at 40 x 20 (1.1e-9 at 24 s) and at lower
+# density ratios (1000/12, 1000/120: ~1e-11 at 20-24 s, still rising). So the fixed step of the salt case is not
+# used. ~6 s.
 dcflow_test(verification_rest_air "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_DIR}/check_rest.py
             ${DCFLOW} "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/rest_air -n 2 -- ${REST}
             -dense_rho 1000 -dense_nu 1e-6 -ambient_rho 1.2 -ambient_nu 1.5e-5 -t_end 1)
