@@ -52,6 +52,37 @@ def add_speedups(rows, group):
         r["efficiency"] = r["speedup"] / r["ranks"]
 
 
+def fastest_of(runs):
+    """The fastest of repeated runs of one configuration (rows with s_per_step), with the number of runs, the
+    median and the slowest step time added: on a shared VM the neighbours only ever add time."""
+    times = sorted(r["s_per_step"] for r in runs)
+    k = len(times) // 2
+    best = dict(min(runs, key=lambda r: r["s_per_step"]))
+    best["repeats"] = len(runs)
+    best["s_per_step_median"] = times[k] if len(times) % 2 else 0.5 * (times[k - 1] + times[k])
+    best["s_per_step_max"] = times[-1]
+    return best
+
+
+def add_median_speedups(rows, group):
+    """Speed-up of every row's median step time against the fewest ranks of its group (after fastest_of)."""
+    for r in rows:
+        base = min((q for q in rows if group(q) == group(r)), key=lambda q: q["ranks"])
+        r["speedup_median"] = base["s_per_step_median"] / r["s_per_step_median"] * base["ranks"]
+
+
+def repeat_table(rows, label, key, repeats):
+    """Markdown: each row's fastest, median and slowest step time and both speed-ups (after fastest_of); the
+    first column is key(row), headed label."""
+    out = (f"\nEach row above is the fastest of {repeats} interleaved runs (its split too); the median and the "
+           f"slowest:\n\n| {label} | ranks | fastest ms/step | median | slowest | speed-up (fastest) | "
+           "speed-up (median) |\n|---|---|---|---|---|---|---|\n")
+    for r in rows:
+        out += (f"| {key(r)} | {r['ranks']} | {1e3 * r['s_per_step']:.1f} | {1e3 * r['s_per_step_median']:.1f} | "
+                f"{1e3 * r['s_per_step_max']:.1f} | {r['speedup']:.2f} | {r['speedup_median']:.2f} |\n")
+    return out
+
+
 def write_csv(path, rows, header, digits=4):
     """rows (dicts with the same keys) to path, after '# ' comment lines of header; floats to digits figures."""
     import csv

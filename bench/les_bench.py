@@ -15,7 +15,8 @@ add time, and the same step times have come out 290-425 ms on one rank within te
 given from the fastest runs and from the medians.
 """
 import argparse, os
-from benchlib import DCFLOW, MPIEXEC, add_speedups, event_fractions, machine, parse, results_path, run_timed, write_csv
+from benchlib import (DCFLOW, MPIEXEC, add_median_speedups, add_speedups, event_fractions, fastest_of, machine, parse,
+                      repeat_table, results_path, run_timed, write_csv)
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -65,19 +66,11 @@ for grid in a.grids.split(","):
         for n in (int(r) for r in a.ranks.split(",")):
             runs.setdefault(n, []).append(run_one(grid, nx, ny, n, rep))
     for n, rs in runs.items():
-        times = sorted(r["s_per_step"] for r in rs)
-        k = len(times) // 2
-        best = dict(min(rs, key=lambda r: r["s_per_step"]))
-        best["repeats"] = len(rs)
-        best["s_per_step_median"] = times[k] if len(times) % 2 else 0.5 * (times[k - 1] + times[k])
-        best["s_per_step_max"] = times[-1]
-        rows.append(best)
+        rows.append(fastest_of(rs))
 version = rows[-1]["petsc_version"]
 
 add_speedups(rows, lambda r: r["grid"])
-for r in rows:
-    base = min((q for q in rows if q["grid"] == r["grid"]), key=lambda q: q["ranks"])
-    r["speedup_median"] = base["s_per_step_median"] / r["s_per_step_median"] * base["ranks"]
+add_median_speedups(rows, lambda r: r["grid"])
 
 name = results_path("les_bench", a.tag)
 write_csv(name + ".csv", rows, [f"machine: {machine()}; PETSc {version}",
@@ -93,10 +86,5 @@ with open(name + ".md", "w") as f:
                 f"{100 * r['frac_MomConvect']:.0f} % | {100 * (r['frac_Viscosity'] + r['frac_MomSolve']):.0f} % | "
                 f"{100 * r['frac_SGSModel']:.0f} % | {r['mem_bytes_per_cell']:.0f} |\n")
     if a.repeat > 1:
-        f.write(f"\nEach row above is the fastest of {a.repeat} interleaved runs (its split too); the median "
-                "and the slowest:\n\n| grid | ranks | fastest ms/step | median | slowest | speed-up (fastest) | speed-up (median) |\n"
-                "|---|---|---|---|---|---|---|\n")
-        for r in rows:
-            f.write(f"| {r['grid']} | {r['ranks']} | {1e3 * r['s_per_step']:.1f} | {1e3 * r['s_per_step_median']:.1f} | "
-                    f"{1e3 * r['s_per_step_max']:.1f} | {r['speedup']:.2f} | {r['speedup_median']:.2f} |\n")
+        f.write(repeat_table(rows, "grid", lambda r: r["grid"], a.repeat))
 print(f"bench: wrote {name}.csv and {name}.md")
