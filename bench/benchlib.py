@@ -52,6 +52,23 @@ def add_speedups(rows, group):
         r["efficiency"] = r["speedup"] / r["ranks"]
 
 
+def core_probe():
+    """Per-core speed at this moment: a memory-streaming numpy loop pinned to each CPU in turn (taskset), best of
+    three, in seconds. This VM's two vCPUs have differed by up to 40 % from minute to minute, which a 2-rank run
+    pays in full; the benchmarks print this before and after their runs. '' when taskset is missing."""
+    import shutil, subprocess
+    if not shutil.which("taskset") or not hasattr(os, "sched_getaffinity"):
+        return ""
+    code = ("import time, numpy as np\na = np.ones(1 << 23)\nbest = 1e9\nfor _ in range(3):\n"
+            "    t = time.perf_counter()\n    for _ in range(10): a += 1.0001\n"
+            "    best = min(best, time.perf_counter() - t)\nprint(best)")
+    out = []
+    for c in sorted(os.sched_getaffinity(0)):
+        p = subprocess.run(["taskset", "-c", str(c), sys.executable, "-c", code], capture_output=True, text=True)
+        out.append(f"cpu{c} {float(p.stdout):.3f} s" if p.returncode == 0 else f"cpu{c} ?")
+    return "core probe (numpy stream, best of 3): " + ", ".join(out)
+
+
 def fastest_of(runs):
     """The fastest of repeated runs of one configuration (rows with s_per_step), with the number of runs, the
     median and the slowest step time added: on a shared VM the neighbours only ever add time."""

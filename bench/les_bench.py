@@ -15,8 +15,8 @@ add time, and the same step times have come out 290-425 ms on one rank within te
 given from the fastest runs and from the medians.
 """
 import argparse, os
-from benchlib import (DCFLOW, MPIEXEC, add_median_speedups, add_speedups, event_fractions, fastest_of, machine, parse,
-                      repeat_table, results_path, run_timed, write_csv)
+from benchlib import (DCFLOW, MPIEXEC, add_median_speedups, add_speedups, core_probe, event_fractions, fastest_of,
+                      machine, parse, repeat_table, results_path, run_timed, write_csv)
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -58,6 +58,8 @@ def run_one(grid, nx, ny, n, rep):
     return row
 
 
+probe_before = core_probe()
+print("bench:", probe_before, flush=True)
 rows = []
 for grid in a.grids.split(","):
     nx, ny = (int(v) for v in grid.split("x"))
@@ -72,11 +74,14 @@ version = rows[-1]["petsc_version"]
 add_speedups(rows, lambda r: r["grid"])
 add_median_speedups(rows, lambda r: r["grid"])
 
+probe_after = core_probe()
+print("bench:", probe_after, flush=True)
 name = results_path("les_bench", a.tag)
 write_csv(name + ".csv", rows, [f"machine: {machine()}; PETSc {version}",
                                  f"command: bench/les_bench.py {' '.join(argv)}"])
 with open(name + ".md", "w") as f:
     f.write(f"Machine: {machine()}; {version}\n\n")
+    f.write(f"Before the runs: {probe_before}; after: {probe_after}\n\n")
     f.write("| grid | ranks | ms/step | µs/cell-step | core-µs/cell-step | speed-up | PPE its | PPE solve | PPE PC set-up "
             "| VOF | convection | viscous | SGS | B/cell |\n|" + "---|" * 14 + "\n")
     for r in rows:

@@ -14,8 +14,8 @@ on a cluster (set MPIEXEC). --repeat R runs each rank count R times, interleaved
 with the median and the slowest (as bench/les_bench.py; this VM's two vCPUs differ by up to 40 % at times).
 """
 import argparse, os
-from benchlib import (DCFLOW, MPIEXEC, add_median_speedups, add_speedups, event_fractions, fastest_of, machine,
-                      parse, repeat_table, results_path, run_timed, write_csv)
+from benchlib import (DCFLOW, MPIEXEC, add_median_speedups, add_speedups, core_probe, event_fractions, fastest_of,
+                      machine, parse, repeat_table, results_path, run_timed, write_csv)
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -68,6 +68,8 @@ def run_one(dx, ppe, n, rep):
     return row, s
 
 
+probe_before = core_probe()
+print("bench:", probe_before, flush=True)
 rows = []
 for dx in a.dx.split(","):
     for ppe in a.ppe.split(","):
@@ -81,11 +83,14 @@ for dx in a.dx.split(","):
 add_speedups(rows, lambda r: (r["dx"], r["ppe"]))
 add_median_speedups(rows, lambda r: (r["dx"], r["ppe"]))
 
+probe_after = core_probe()
+print("bench:", probe_after, flush=True)
 name = results_path("sph_bench", a.tag)
 write_csv(name + ".csv", rows, [f"machine: {machine()}; PETSc {s.get('petsc_version', '?').strip()}",
                                  f"command: bench/sph_bench.py {' '.join(argv)}"])
 with open(name + ".md", "w") as f:
     f.write(f"Machine: {machine()}; {s.get('petsc_version', '?').strip()}\n\n")
+    f.write(f"Before the runs: {probe_before}; after: {probe_after}\n\n")
     f.write("| scene | dx [m] | particles | PPE | ranks | ms/step | M particle-steps/core-s | speed-up | PPE its | "
             "dt [s] | wall s per simulated s | neighbours | halo + migrate | continuity | PPE assembly | PPE solve | "
             "gradient | rest | B/particle |\n|" + "---|" * 19 + "\n")
