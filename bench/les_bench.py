@@ -35,8 +35,10 @@ os.makedirs(work, exist_ok=True)
 
 PARTS = ["PPESolve", "PPEAssemble", "VOFAdvect", "MomConvect", "Viscosity", "MomSolve", "SGSModel", "Gravity",
          "SurfaceTension", "Curvature", "Diffusion", "Outflow"]
+
+
 def run_one(grid, nx, ny, n, rep):
-    """One run of grid on n ranks: its row (time per step, split, PPE iterations, memory)."""
+    """One run of grid on n ranks: its row (time per step, split, PPE iterations, memory) and summary.json."""
     out = os.path.join(work, f"les_{nx}x{ny}_n{n}{a.tag}")
     log = out + "_log.csv"
     cmd = mpiexec + ["-n", str(n), dcflow, "-options_file", f"{root}/petsc_options/scenes/{a.scene}.opts",
@@ -49,13 +51,12 @@ def run_one(grid, nx, ny, n, rep):
     row = {"grid": grid, "cells": nx * ny, "ranks": n, "steps": a.steps, "s_per_step": step,
            "us_per_cell_step": 1e6 * step / (nx * ny), "core_us_per_cell_step": 1e6 * step * n / (nx * ny),
            "ppe_its_mean": sum(its) / len(its), "ppe_its_max": max(its),
-           "setup_s": t[("Setup", "summary")], "mem_bytes_per_cell": s.get("memory_max_bytes", 0) / (nx * ny),
-           "petsc_version": s.get("petsc_version", "?").strip()}
+           "setup_s": t[("Setup", "summary")], "mem_bytes_per_cell": s.get("memory_max_bytes", 0) / (nx * ny)}
     row.update(event_fractions(t, PARTS + ["PCSetUp", "KSPSolve"]))
     print(f"  {grid} on {n} (run {rep + 1} of {a.repeat}): {step * 1e3:.2f} ms/step, "
           f"{row['us_per_cell_step']:.3f} us/cell-step, PPE {row['ppe_its_mean']:.1f} its, "
           f"{row['mem_bytes_per_cell']:.0f} B/cell", flush=True)
-    return row
+    return row, s
 
 
 probe_before = core_probe()
@@ -66,10 +67,10 @@ for grid in a.grids.split(","):
     runs = {}
     for rep in range(a.repeat):
         for n in (int(r) for r in a.ranks.split(",")):
-            runs.setdefault(n, []).append(run_one(grid, nx, ny, n, rep))
-    for n, rs in runs.items():
-        rows.append(fastest_of(rs))
-version = rows[-1]["petsc_version"]
+            row, s = run_one(grid, nx, ny, n, rep)
+            runs.setdefault(n, []).append(row)
+    rows += [fastest_of(rs) for rs in runs.values()]
+version = s.get("petsc_version", "?").strip()
 
 add_speedups(rows, lambda r: r["grid"])
 add_median_speedups(rows, lambda r: r["grid"])

@@ -37,7 +37,7 @@ if a.scene == "dam_break":
     extra = ["-ambient_rho", "0"] + extra  # void above the water, as the paper's Fig. 2 run
 
 def run_one(dx, ppe, n, rep):
-    """One run of spacing dx with PPE ppe on n ranks: its row."""
+    """One run of spacing dx with PPE ppe on n ranks: its row and summary.json."""
     out = os.path.join(work, f"sph_{a.scene}_{dx}_{ppe}_n{n}{a.tag}")
     log = out + "_log.csv"
     cmd = MPIEXEC + ["-n", str(n), DCFLOW, "-options_file", f"{root}/petsc_options/scenes/{a.scene}.opts",

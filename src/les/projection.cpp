@@ -18,8 +18,8 @@ PetscErrorCode Projection::SetUp(const LesGrid &g, Vec RHOl) {
   // BoomerAMG's smoother here: Chebyshev (hypre relax type 16), unless the command line names one. On the
   // 1500 x 300 lock exchange it needs the same 5.1 iterations per step on 1 and 2 ranks, where hypre's
   // default hybrid symmetric Gauss-Seidel / Jacobi (Jacobi across the rank boundary) needs 5.1 and 5.5, and
-  // it is faster on both: 245 / 135 against 276-288 / 160-164 ms per step
-  // (bench/results/les_bench_1500_cheby.md).
+  // it is faster on both: 232.8 / 128.5 against 279.8 / 159.0 ms per step in the same window
+  // (bench/results/les_bench_1500_cheby.md, les_bench_1500_sor.md).
   {
     PC pc;
     PetscBool hypre, user = PETSC_FALSE;
