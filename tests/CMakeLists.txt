@@ -123,6 +123,14 @@ dcflow_test(validation_lock_exchange_les "validation;mpi2" ${DCTEST} run --dcflo
             --expect front_fr=0.40,0.50 --expect diag.mass_dense.relchange=0,1e-9
             --expect diag.f_min.min=0,0 --expect diag.f_max.max=0,1 -- ${LOCK})
 
+# Miscible against the paper's immiscible lock exchange (Ghasemi et al. 2010, section 7: its miscible front was
+# the faster, closer to Hacker et al.'s 1996 experiment; its immiscible VOF carries sigma = 0.07 N/m,
+# scenes/lock_exchange_paper.opts): at 200 x 20 the miscible nose Fr is 0.4573 against 0.4277 (+6.9 %); against
+# the same VOF without surface tension (0.4651) the check fails, as it should: entrainment dilutes the head.
+dcflow_test(validation_lock_exchange_miscible "validation;mpi2" ${DCFLOW_PYTHON}
+            ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_miscible.py ${DCFLOW} "${MPIRUN_STR}"
+            ${CMAKE_CURRENT_BINARY_DIR}/lock_miscible -n 2 --opts ${OPTS} -- -options_file ${OPTS}/methods/les_coarse.opts)
+
 # --- verification (each file declares its own tests) -------------------------------------------------------------
 include(verification/vof.cmake)
 include(verification/flow.cmake)
@@ -140,6 +148,15 @@ dcflow_test(validation_dam_break_les_measured "validation;mpi2" ${DCFLOW_PYTHON}
             ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_dam_break.py ${DCFLOW} "${MPIRUN_STR}"
             ${CMAKE_CURRENT_BINARY_DIR}/dam_les_measured -n 2 --max-error 0.10 --
             -options_file ${OPTS}/scenes/dam_break.opts -les_nx 160 -les_ny 60 -t_end 0.3 -les_dt_gravity measured)
+
+# The same with the PPE on CG + GAMG (solvers/ppe_gamg.opts) at 320 x 120: with GAMG's reused smoothed-aggregation
+# eigenvalue estimate the Chebyshev smoother turned indefinite at t = 0.287 s (DIVERGED_INDEFINITE_PC); the file
+# now has the smoothers estimate their own (2026-12-13). ~30 s on 2 ranks.
+dcflow_test(validation_dam_break_les_gamg "validation;mpi2;stability" ${DCFLOW_PYTHON}
+            ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_dam_break.py ${DCFLOW} "${MPIRUN_STR}"
+            ${CMAKE_CURRENT_BINARY_DIR}/dam_les_gamg -n 2 --max-error 0.10 --
+            -options_file ${OPTS}/scenes/dam_break.opts -options_file ${OPTS}/solvers/ppe_gamg.opts
+            -les_nx 320 -les_ny 120 -t_end 0.3)
 
 # --- a scene pays only for the effects it lists: no event of an unlisted effect or unused slot -------------------
 set(EV ${DCTEST} events --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 2)
