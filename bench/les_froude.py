@@ -72,7 +72,8 @@ keys = ["scene", "grid", "cells", "ranks", "steps", "wall_s", "core_s", "front_f
 write_csv(name + ".csv", [{k: r[k] for k in keys} for r in runs],
           [f"machine: {machine}", f"command: bench/les_froude.py {' '.join(argv)}"], digits=5)
 with open(name + ".md", "w") as f:
-    f.write(f"Machine: {machine}; lock exchange to t = {a.t_end} s on {a.ranks} ranks, methods/les.opts\n\n")
+    f.write(f"Machine: {machine}; lock exchange to t = {a.t_end} s on {a.ranks} ranks, methods/les.opts"
+            + (f" + `{' '.join(extra)}`" if extra else "") + "\n\n")
     f.write("| scene | grid | Fr (bottom row) | Fr (nose) | x/H at end | front error vs finest | wall [s] | steps "
             "| mass change |\n|---|---|---|---|---|---|---|---|---|\n")
     for r in runs:
