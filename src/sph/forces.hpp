@@ -42,4 +42,7 @@ PetscErrorCode GravityPredict(const Context &c, double dt, std::vector<double> &
 PetscErrorCode ViscosityPredict(const Context &c, double dt, std::vector<double> &us,
                                 std::vector<double> &vs);
 
+PetscErrorCode SpsEddyViscosity(const Context &c, double cs, const std::vector<double> &u,
+                                const std::vector<double> &v, std::vector<double> &nut);
+
 } // namespace dcflow::sph

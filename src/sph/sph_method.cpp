@@ -34,6 +34,7 @@ using namespace sph;
 const char *const kernel_names[] = {"cubic", "wendland"};
 const char *const grad_names[] = {"difference", "colagrossi", "symmetric"}; // -sph_pressure_gradient
 const char *const buoyancy_names[] = {"reduced", "full", "stratified"};
+const char *const sgs_names[] = {"none", "smagorinsky"};
 const char *const wall_names[] = {"neumann", "dummy"}; // -sph_wall_pressure (index 0 = neumann)
 
 class SphMethod : public Method {
@@ -63,6 +64,11 @@ private:
   const Scene *scene_ = nullptr;
   std::vector<std::string> effects_;
   bool viscosity_ = false, gravity_ = false, free_surface_ = false, periodic_ = false;
+  PetscInt sgs_ = 0; // -sph_sgs: none, smagorinsky
+  PetscReal sgs_cs_ = 0.12;
+  double nut_max_ =
+      0; // -sph_sgs smagorinsky: the largest eddy viscosity of the last step (the viscous dt bound)
+  std::vector<double> nut_;
   double ex_ = 0, ey_ = 0, h_ = 0;
   PetscInt nx_ = 0, ny_ = 0; // the lattice: particle columns and rows in the box
   PetscInt n_fluid_ = 0, n_wall_ = 0;
@@ -202,7 +208,18 @@ PetscErrorCode SphMethod::SetFromOptions() {
                        "", ctx_.beta_max, &ctx_.beta_max, NULL));
   PetscCall(PetscOptionsInt("-sph_wall_layers", "Layers of wall particles (paper: 3)", "", layers_, &layers_,
                             NULL));
+  PetscCall(
+      PetscOptionsEList("-sph_sgs",
+                        "Sub-particle-scale turbulence: none (the paper's laminar viscosity), smagorinsky "
+                        "(eddy viscosity (Cs dx)^2 |S| from the SPH velocity gradient, added to the Morris "
+                        "term; Gotoh, Shibahara & Sakai 2001)",
+                        "", sgs_names, 2, sgs_names[sgs_], &sgs_, NULL));
+  if (sgs_ == 1)
+    PetscCall(PetscOptionsReal("-sph_sgs_cs",
+                               "Smagorinsky constant of -sph_sgs smagorinsky (Dalrymple & Rogers 2006: 0.12)",
+                               "", sgs_cs_, &sgs_cs_, NULL));
   PetscOptionsEnd();
+  if (sgs_ == 1) PetscCall(OptionRequirePositive("-sph_sgs_cs", sgs_cs_));
   PetscCall(OptionRequirePositive("-sph_dx", dx_));
   DcCheckInput(hfac_ >= 1 && hfac_ <= 2, "option -sph_h_factor: %.6g must be in [1, 2]", (double)hfac_);
   PetscCall(OptionRequirePositive("-sph_cfl", cfl_));
@@ -278,6 +295,10 @@ PetscErrorCode SphMethod::SetUp(const Scene &scene) {
   // slumps).
   if (!relevel_set_) relevel_ = gravity_ ? PETSC_FALSE : PETSC_TRUE;
   viscosity_ = scene.effects.Has("viscosity");
+  DcCheckInput(
+      sgs_ == 0 || viscosity_,
+      "option -sph_sgs %s: a sub-particle-scale model needs effect viscosity in -effects (-effects %s)",
+      sgs_names[sgs_], scene.effects.Joined().c_str());
   free_surface_ = scene.Void() || scene.bc[Top] == Bc::Open;
   // The lattice: as close to dx as divides the box.
   nx_ = std::max<PetscInt>(1, (PetscInt)std::lround(scene.lx / dx_));
@@ -492,7 +513,7 @@ PetscErrorCode SphMethod::StableDt(DtLimit *lim) {
   body_max_ = g[1]; // the largest body force (the buoyancy under -sph_buoyancy reduced)
   if (g[1] > 0) lim->Min(0.25 * std::sqrt(h_ / g[1]), "gravity");
   if (viscosity_) {
-    const double nu = std::max(scene_->dense.nu, scene_->Void() ? 0.0 : scene_->ambient.nu);
+    const double nu = std::max(scene_->dense.nu, scene_->Void() ? 0.0 : scene_->ambient.nu) + nut_max_;
     if (nu > 0) lim->Min(0.125 * h_ * h_ / nu, "viscous");
   }
   if (dt_prev_ > 0) lim->Min(growth_ * dt_prev_, "growth");
@@ -547,7 +568,24 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
     if (gravity_ || ctx_.gx != 0) PetscCall(GravityPredict(ctx_, dt, us_, vs_));
     if (viscosity_) {
       PetscCall(P_.Refresh(us_, vs_));
-      PetscCall(ViscosityPredict(ctx_, dt, us_, vs_));
+      if (sgs_ == 1) { // the eddy viscosity from the velocities at step n, added to mu for this step
+        PetscLogEvent ev;
+        PetscCall(LogEvent("SGSModel", &ev));
+        PetscCall(PetscLogEventBegin(ev, 0, 0, 0, 0));
+        nut_.assign(N, 0.0);
+        PetscCall(SpsEddyViscosity(ctx_, sgs_cs_, P_.u, P_.v, nut_));
+        PetscCall(P_.Refresh(nut_));
+        double loc = 0;
+        for (PetscInt a = 0; a < n; ++a) loc = std::max(loc, nut_[a]);
+        PetscCallMPI(MPI_Allreduce(&loc, &nut_max_, 1, MPI_DOUBLE, MPI_MAX, P_.comm));
+        const std::vector<double> mu = ctx_.mu;
+        for (PetscInt a = 0; a < N; ++a) ctx_.mu[a] += ctx_.rho0[a] * nut_[a];
+        PetscCall(PetscLogEventEnd(ev, 0, 0, 0, 0));
+        const PetscErrorCode ierr = ViscosityPredict(ctx_, dt, us_, vs_);
+        ctx_.mu = mu;
+        PetscCall(ierr);
+      } else
+        PetscCall(ViscosityPredict(ctx_, dt, us_, vs_));
     }
     for (PetscInt a = 0; a < n; ++a) xs_[a] = P_.x[a] + dt * us_[a], ys_[a] = P_.y[a] + dt * vs_[a];
     double disp;
@@ -1109,7 +1147,8 @@ void SphMethod::Describe(Json *j) const {
   j->Str("sph_ppe", ppe_.TypeName()).Str("sph_pressure_gradient", grad_names[grad_]);
   if (ppe_.type == Ppe::Explicit)
     j->Num("sph_explicit_capped_steps", ppe_.capped).Num("sph_explicit_worst_residual", ppe_.capped_residual);
-  j->Str("sph_buoyancy", buoyancy_names[buoyancy_]).Num("sph_cfl", cfl_);
+  j->Str("sph_buoyancy", buoyancy_names[buoyancy_]).Num("sph_cfl", cfl_).Str("sph_sgs", sgs_names[sgs_]);
+  if (sgs_ == 1) j->Num("sph_sgs_cs", sgs_cs_).Num("sph_sgs_nut_max", nut_max_);
   j->Num("sph_shift", shift_)
       .Int("sph_search_every", search_every_)
       .Num("sph_skin", skin_)

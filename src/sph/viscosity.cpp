@@ -31,6 +31,15 @@ double WallDistance(const Scene &s, int side, double x, double y) {
     return s.ly - y;
   }
 }
+
+// Morris et al.'s mirror factor: a no-slip wall particle b next to fluid particle a carries u_b = (1 - beta)
+// u_a.
+double WallBeta(const Context &c, int side, PetscInt a, PetscInt b) {
+  const Particles &P = *c.P;
+  const double da = std::max(WallDistance(*c.scene, side, P.x[a], P.y[a]), 0.1 * c.dx),
+               db = -WallDistance(*c.scene, side, P.x[b], P.y[b]);
+  return std::min(c.beta_max, 1.0 + std::max(db, 0.0) / da);
+}
 } // namespace
 
 PetscErrorCode ViscosityPredict(const Context &c, double dt, std::vector<double> &us,
@@ -58,9 +67,7 @@ PetscErrorCode ViscosityPredict(const Context &c, double dt, std::vector<double>
       else {
         const int side = (int)P.kind[b] - 1;
         if (!c.noslip[side]) continue;
-        const double da = std::max(WallDistance(*c.scene, side, P.x[a], P.y[a]), 0.1 * c.dx),
-                     db = -WallDistance(*c.scene, side, P.x[b], P.y[b]);
-        const double beta = std::min(c.beta_max, 1.0 + std::max(db, 0.0) / da);
+        const double beta = WallBeta(c, side, a, b);
         uab = beta * us[a], vab = beta * vs[a], mub = c.mu[a];
       }
       const double f =
@@ -71,6 +78,42 @@ PetscErrorCode ViscosityPredict(const Context &c, double dt, std::vector<double>
   }
   for (PetscInt a = 0; a < P.n_own; ++a) us[a] += dt * ax[a], vs[a] += dt * ay[a];
   PetscCall(PetscLogEventEnd(ev, 0, 0, 0, 0));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// WIP (not an option yet): Smagorinsky sub-particle-scale eddy viscosity (Gotoh et al. 2001), nu_t = (cs
+// dx)^2 |S|, |S| = sqrt(2 S:S), S from the SPH velocity gradient sum_b V_b (u_b - u_a) (x) grad_a W_ab;
+// no-slip wall neighbours carry Morris's mirrored velocity. Owned fluid particles only.
+PetscErrorCode SpsEddyViscosity(const Context &c, double cs, const std::vector<double> &u,
+                                const std::vector<double> &v, std::vector<double> &nut) {
+  PetscFunctionBeginUser;
+  const Particles &P = *c.P;
+  const NeighbourList &nl = *c.nl;
+  const double support = c.kernel->Support(), l2 = (cs * c.dx) * (cs * c.dx);
+  for (PetscInt a = 0; a < P.n_own; ++a) {
+    nut[a] = 0;
+    if (P.kind[a] != FluidParticle) continue;
+    double gxx = 0, gxy = 0, gyx = 0, gyy = 0; // g_ij = d u_i / d x_j
+    for (int k = nl.offset[a]; k < nl.offset[a + 1]; ++k) {
+      const int b = nl.index[k];
+      const double xab = P.x[a] - P.x[b], yab = P.y[a] - P.y[b], r2 = xab * xab + yab * yab;
+      if (r2 >= support * support) continue;
+      double wx, wy;
+      c.kernel->Grad(xab, yab, &wx, &wy);
+      double du, dv;
+      if (P.kind[b] == FluidParticle)
+        du = u[b] - u[a], dv = v[b] - v[a];
+      else {
+        const int side = (int)P.kind[b] - 1;
+        if (!c.noslip[side]) continue;
+        const double beta = WallBeta(c, side, a, b);
+        du = -beta * u[a], dv = -beta * v[a];
+      }
+      gxx += c.V * du * wx, gxy += c.V * du * wy, gyx += c.V * dv * wx, gyy += c.V * dv * wy;
+    }
+    const double sxy = 0.5 * (gxy + gyx);
+    nut[a] = l2 * std::sqrt(2 * (gxx * gxx + gyy * gyy + 2 * sxy * sxy));
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

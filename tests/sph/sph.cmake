@@ -97,6 +97,21 @@ dcflow_test(validation_lock_exchange_sph "validation;mpi2;stability" ${DCTEST} r
 dcflow_test(validation_dam_break_sph "validation;mpi2" ${DCFLOW_PYTHON}
             ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_dam_break.py ${DCFLOW} "${MPIRUN_STR}"
             ${CMAKE_CURRENT_BINARY_DIR}/dam_sph -n 2 --max-error 0.10 -- ${SPH_DAM} -sph_dx 0.002)
+# The same with the Smagorinsky sub-particle-scale model (-sph_sgs smagorinsky, Cs 0.12): 5.41 / 5.31 / 5.25 / 5.41 %
+# at dx 5 / 4 / 3 / 2 mm against laminar 4.32 / 5.27 / 6.02 / 8.02 % (2026-12-13): the error no longer grows with
+# resolution; what is left is the gateless release (+14 % at T = 1.19). dx 3 mm here, ~15 s.
+dcflow_test(validation_dam_break_sph_sgs "validation;mpi2" ${DCFLOW_PYTHON}
+            ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_dam_break.py ${DCFLOW} "${MPIRUN_STR}"
+            ${CMAKE_CURRENT_BINARY_DIR}/dam_sph_sgs -n 2 --max-error 0.06 -- ${SPH_DAM} -sph_dx 0.003 -sph_sgs smagorinsky)
+# The model's term against the steady plane Poiseuille flow of the mixing-length viscosity nu + (Cs dx)^2 |u'| it
+# gives a simple shear (Cs = 2, F = 0.4 m/s^2: nu_t up to 0.96 nu; the laminar profile is 71 % faster): measured
+# 0.56 % (bound 2 %); with |S| = sqrt(S:S) instead of sqrt(2 S:S) it fails at 9.3 %.
+dcflow_test(verification_sph_sgs_poiseuille "verification;mpi2" ${DCFLOW_PYTHON}
+            ${CMAKE_CURRENT_SOURCE_DIR}/sph/check_poiseuille.py ${DCFLOW} "${MPIRUN_STR}"
+            ${CMAKE_CURRENT_BINARY_DIR}/sph_pois_sgs -n 2 --steady-tol 0.02 --sgs -- ${SPH_POIS} -sph_sgs smagorinsky
+            -sph_sgs_cs 2 -gravity_x 0.4 -t_end 1 -output_every 0.5)
+cli_error(sph_sgs_cs_without_model 1 "option -sph_sgs_cs was not used" ${SPH_LOCK} -sph_sgs_cs 0.1)
+cli_error(sph_sgs_unknown 1 "Unknown option dynamic for -sph_sgs" ${SPH_LOCK} -sph_sgs dynamic)
 
 # --- parallel and restart --------------------------------------------------------------------------------------
 dcflow_test(mpi2_sph_ranks mpi2 ${DCTEST} ranks --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" --rtol 1e-6
