@@ -180,6 +180,22 @@ write_csv(name + ".csv", rows, [f"machine: {machine}; {a.ranks} ranks",
 NAMES = {"les": "VOF-LES", "sph": "ISPH"}
 
 
+def plotted(case, method):
+    """The runs of a case and method that are points: an error, and not on the reference's own grid."""
+    return [r for r in rows if r["case"] == case and r["method"] == method and r["error"] == r["error"]
+            and not r["on_reference_grid"]]
+
+
+def pareto(rs):
+    """The Pareto front of runs rs: each one cheaper than every run that is more accurate."""
+    front, best = [], 1e300
+    for r in sorted(rs, key=lambda r: (r["core_s"], r["error"])):
+        if r["error"] < best:
+            front.append(r)
+            best = r["error"]
+    return front
+
+
 def err_text(r):
     if r["error"] != r["error"]:
         return "reference" if r["on_reference_grid"] else "—"
@@ -201,13 +217,7 @@ with open(name + ".md", "w") as f:
     f.write("\nPareto front of each method and case (no cheaper run of that method is as accurate):\n\n")
     for case in ("lock_exchange", "dam_break"):
         for method in ("les", "sph"):
-            pts = sorted([r for r in rows if r["case"] == case and r["method"] == method and r["error"] == r["error"]
-                          and not r["on_reference_grid"]], key=lambda r: r["core_s"])
-            front, best = [], 1e300
-            for r in pts:
-                if r["error"] < best:
-                    front.append(r)
-                    best = r["error"]
+            front = pareto(plotted(case, method))
             f.write(f"- {case.replace('_', ' ')}, {NAMES[method]}: " + "; ".join(
                 f"{r['setting']} {r['resolution']} ({100 * r['error']:.2f} % in {r['core_s']:.1f} core-s)"
                 for r in front) + "\n")
@@ -218,8 +228,7 @@ fig, axes = plt.subplots(1, 2, figsize=(13, 5.5))
 MARK = ["o", "s", "^", "v", "D", "P", "X", "<", ">"]
 for ax, case in zip(axes, ("lock_exchange", "dam_break")):
     for method, ls in (("les", "-"), ("sph", "--")):
-        mine = [r for r in rows if r["case"] == case and r["method"] == method and r["error"] == r["error"]
-                and not r["on_reference_grid"]]
+        mine = plotted(case, method)
         settings = list(dict.fromkeys(r["setting"] for r in mine))
         for k, st in enumerate(settings):
             pts = sorted((r["core_s"], r["error"], r["resolution"]) for r in mine if r["setting"] == st)
@@ -228,14 +237,9 @@ for ax, case in zip(axes, ("lock_exchange", "dam_break")):
                       mfc="none" if k else None, label=f"{NAMES[method]} {st}")
             for c, e, g in pts:
                 ax.annotate(g.replace("dx ", ""), (c, e), fontsize=6, xytext=(3, 3), textcoords="offset points")
-        pts = sorted((r["core_s"], r["error"]) for r in mine)
-        front, best = [], 1e300
-        for p in pts:  # Pareto front over all settings: each point cheaper than all that are more accurate
-            if p[1] < best:
-                front.append(p)
-                best = p[1]
+        front = pareto(mine)  # over all the method's settings
         if front:
-            ax.loglog([p[0] for p in front], [p[1] for p in front], ls, lw=2, color=("C0" if method == "les" else "C3"),
+            ax.loglog([r["core_s"] for r in front], [r["error"] for r in front], ls, lw=2, color=("C0" if method == "les" else "C3"),
                       alpha=0.35, label=f"{NAMES[method]} Pareto front")
     ax.set_xlabel("core-seconds to the end time")
     ax.set_ylabel("mean relative error")

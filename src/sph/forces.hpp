@@ -39,9 +39,12 @@ PetscErrorCode GravityPredict(const Context &c, double dt, std::vector<double> &
 
 // eq. 2-3: u~ += dt sum_b m_b (mu_a + mu_b) u~_ab / (rho_a rho_b (r^2 + eta^2)) x_ab . grad_a W_ab at the
 // positions x^n, with the velocities us, vs (owned and ghosts) as they come from eq. 1.
-PetscErrorCode ViscosityPredict(const Context &c, double dt, std::vector<double> &us,
-                                std::vector<double> &vs);
+// nut (owned and ghosts; -sph_sgs smagorinsky) adds rho0 nu_t to each particle's mu.
+PetscErrorCode ViscosityPredict(const Context &c, double dt, std::vector<double> &us, std::vector<double> &vs,
+                                const std::vector<double> *nut = nullptr);
 
+// -sph_sgs smagorinsky: nu_t = (cs dx)^2 |S| of the owned fluid particles from the velocities u, v (owned and
+// ghosts); zero elsewhere.
 PetscErrorCode SpsEddyViscosity(const Context &c, double cs, const std::vector<double> &u,
                                 const std::vector<double> &v, std::vector<double> &nut);
 

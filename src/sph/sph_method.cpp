@@ -66,9 +66,10 @@ private:
   bool viscosity_ = false, gravity_ = false, free_surface_ = false, periodic_ = false;
   PetscInt sgs_ = 0; // -sph_sgs: none, smagorinsky
   PetscReal sgs_cs_ = 0.12;
-  double nut_max_ =
-      0; // -sph_sgs smagorinsky: the largest eddy viscosity of the last step (the viscous dt bound)
+  // -sph_sgs smagorinsky: the eddy viscosity of the last step (owned and ghosts) and its largest value (the
+  // viscous dt bound).
   std::vector<double> nut_;
+  double nut_max_ = 0;
   double ex_ = 0, ey_ = 0, h_ = 0;
   PetscInt nx_ = 0, ny_ = 0; // the lattice: particle columns and rows in the box
   PetscInt n_fluid_ = 0, n_wall_ = 0;
@@ -578,12 +579,8 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
         double loc = 0;
         for (PetscInt a = 0; a < n; ++a) loc = std::max(loc, nut_[a]);
         PetscCallMPI(MPI_Allreduce(&loc, &nut_max_, 1, MPI_DOUBLE, MPI_MAX, P_.comm));
-        const std::vector<double> mu = ctx_.mu;
-        for (PetscInt a = 0; a < N; ++a) ctx_.mu[a] += ctx_.rho0[a] * nut_[a];
         PetscCall(PetscLogEventEnd(ev, 0, 0, 0, 0));
-        const PetscErrorCode ierr = ViscosityPredict(ctx_, dt, us_, vs_);
-        ctx_.mu = mu;
-        PetscCall(ierr);
+        PetscCall(ViscosityPredict(ctx_, dt, us_, vs_, &nut_));
       } else
         PetscCall(ViscosityPredict(ctx_, dt, us_, vs_));
     }

@@ -32,28 +32,32 @@ double WallDistance(const Scene &s, int side, double x, double y) {
   }
 }
 
-// Morris et al.'s mirror factor: a no-slip wall particle b next to fluid particle a carries u_b = (1 - beta)
-// u_a.
-double WallBeta(const Context &c, int side, PetscInt a, PetscInt b) {
+// u_a - u_b for a wall neighbour b of fluid particle a: a no-slip wall particle carries Morris et al.'s
+// mirror u_b = (1 - beta) u_a, so u_a - u_b = beta u_a. False for a slip wall (no shear).
+inline bool WallRelativeVelocity(const Context &c, PetscInt a, PetscInt b, const std::vector<double> &u,
+                                 const std::vector<double> &v, double *uab, double *vab) {
   const Particles &P = *c.P;
+  const int side = (int)P.kind[b] - 1;
+  if (!c.noslip[side]) return false;
   const double da = std::max(WallDistance(*c.scene, side, P.x[a], P.y[a]), 0.1 * c.dx),
                db = -WallDistance(*c.scene, side, P.x[b], P.y[b]);
-  return std::min(c.beta_max, 1.0 + std::max(db, 0.0) / da);
+  const double beta = std::min(c.beta_max, 1.0 + std::max(db, 0.0) / da);
+  *uab = beta * u[a], *vab = beta * v[a];
+  return true;
 }
-} // namespace
 
-PetscErrorCode ViscosityPredict(const Context &c, double dt, std::vector<double> &us,
-                                std::vector<double> &vs) {
-  PetscLogEvent ev;
-  PetscFunctionBeginUser;
-  PetscCall(LogEvent("Viscosity", &ev));
-  PetscCall(PetscLogEventBegin(ev, 0, 0, 0, 0));
+// The sum of eq. 2 for the owned fluid particles into ax, ay; with Sgs, each particle's mu plus rho0 nu_t (a
+// template, so the laminar path has no per-pair test).
+template <bool Sgs>
+void ViscousAcceleration(const Context &c, const std::vector<double> &us, const std::vector<double> &vs,
+                         const double *nut, std::vector<double> &ax, std::vector<double> &ay) {
   const Particles &P = *c.P;
   const NeighbourList &nl = *c.nl;
   const double support = c.kernel->Support();
-  std::vector<double> ax(P.n_own, 0), ay(P.n_own, 0);
+  auto mu = [&](PetscInt q) { return Sgs ? c.mu[q] + c.rho0[q] * nut[q] : c.mu[q]; };
   for (PetscInt a = 0; a < P.n_own; ++a) {
     if (P.kind[a] != FluidParticle) continue;
+    const double mua = mu(a);
     double sx = 0, sy = 0;
     for (int k = nl.offset[a]; k < nl.offset[a + 1]; ++k) {
       const int b = nl.index[k];
@@ -61,27 +65,40 @@ PetscErrorCode ViscosityPredict(const Context &c, double dt, std::vector<double>
       if (r2 >= support * support) continue;
       double gx, gy;
       c.kernel->Grad(xab, yab, &gx, &gy);
-      double uab, vab, mub = c.mu[b];
+      double uab, vab, mub;
       if (P.kind[b] == FluidParticle)
-        uab = us[a] - us[b], vab = vs[a] - vs[b];
-      else {
-        const int side = (int)P.kind[b] - 1;
-        if (!c.noslip[side]) continue;
-        const double beta = WallBeta(c, side, a, b);
-        uab = beta * us[a], vab = beta * vs[a], mub = c.mu[a];
-      }
+        uab = us[a] - us[b], vab = vs[a] - vs[b], mub = mu(b);
+      else if (WallRelativeVelocity(c, a, b, us, vs, &uab, &vab))
+        mub = mua; // a wall particle carries a's viscosity
+      else
+        continue;
       const double f =
-          c.mass[b] * (c.mu[a] + mub) / (c.rho0[a] * c.rho0[b] * (r2 + c.eta2)) * (xab * gx + yab * gy);
+          c.mass[b] * (mua + mub) / (c.rho0[a] * c.rho0[b] * (r2 + c.eta2)) * (xab * gx + yab * gy);
       sx += f * uab, sy += f * vab;
     }
     ax[a] = sx, ay[a] = sy;
   }
-  for (PetscInt a = 0; a < P.n_own; ++a) us[a] += dt * ax[a], vs[a] += dt * ay[a];
+}
+} // namespace
+
+PetscErrorCode ViscosityPredict(const Context &c, double dt, std::vector<double> &us, std::vector<double> &vs,
+                                const std::vector<double> *nut) {
+  PetscLogEvent ev;
+  PetscFunctionBeginUser;
+  PetscCall(LogEvent("Viscosity", &ev));
+  PetscCall(PetscLogEventBegin(ev, 0, 0, 0, 0));
+  const PetscInt n = c.P->n_own;
+  std::vector<double> ax(n, 0), ay(n, 0);
+  if (nut)
+    ViscousAcceleration<true>(c, us, vs, nut->data(), ax, ay);
+  else
+    ViscousAcceleration<false>(c, us, vs, nullptr, ax, ay);
+  for (PetscInt a = 0; a < n; ++a) us[a] += dt * ax[a], vs[a] += dt * ay[a];
   PetscCall(PetscLogEventEnd(ev, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-// WIP (not an option yet): Smagorinsky sub-particle-scale eddy viscosity (Gotoh et al. 2001), nu_t = (cs
+// -sph_sgs smagorinsky: the sub-particle-scale eddy viscosity (Gotoh, Shibahara & Sakai 2001), nu_t = (cs
 // dx)^2 |S|, |S| = sqrt(2 S:S), S from the SPH velocity gradient sum_b V_b (u_b - u_a) (x) grad_a W_ab;
 // no-slip wall neighbours carry Morris's mirrored velocity. Owned fluid particles only.
 PetscErrorCode SpsEddyViscosity(const Context &c, double cs, const std::vector<double> &u,
@@ -100,15 +117,13 @@ PetscErrorCode SpsEddyViscosity(const Context &c, double cs, const std::vector<d
       if (r2 >= support * support) continue;
       double wx, wy;
       c.kernel->Grad(xab, yab, &wx, &wy);
-      double du, dv;
+      double du, dv; // u_b - u_a
       if (P.kind[b] == FluidParticle)
         du = u[b] - u[a], dv = v[b] - v[a];
-      else {
-        const int side = (int)P.kind[b] - 1;
-        if (!c.noslip[side]) continue;
-        const double beta = WallBeta(c, side, a, b);
-        du = -beta * u[a], dv = -beta * v[a];
-      }
+      else if (WallRelativeVelocity(c, a, b, u, v, &du, &dv))
+        du = -du, dv = -dv;
+      else
+        continue;
       gxx += c.V * du * wx, gxy += c.V * du * wy, gyx += c.V * dv * wx, gyy += c.V * dv * wy;
     }
     const double sxy = 0.5 * (gxy + gyx);
