@@ -264,7 +264,11 @@ def cmd_signal(a):
         shutil.rmtree(a.out)
     cmd = shlex.split(a.mpiexec) + ["-n", str(a.n), a.dcflow] + a.opts + ["-output_dir", a.out]
     print("run:", " ".join(cmd), flush=True)
-    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # Open MPI's mpiexec passes the signal on to the ranks as SIGTERM and SIGKILLs them odls_base_sigkill_timeout
+    # (1 s) later; on a loaded machine the checkpoint can take longer than that (a CI run lost its ranks
+    # mid-write), so give them the grace time the README tells users to set (mpiexec waits it out up to twice).
+    env = dict(os.environ, OMPI_MCA_odls_base_sigkill_timeout="10")
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
     # Wait until the run is stepping (its diagnostics have rows), then interrupt it.
     diag = os.path.join(a.out, "diagnostics.csv")
     t0 = time.time()
@@ -281,6 +285,9 @@ def cmd_signal(a):
     # dcflow exits 143 / 130; mpiexec, signalled itself, may report its own non-zero code instead.
     if p.returncode == 0:
         fail(f"exit 0 after SIG{a.signal}")
+    if not os.path.exists(os.path.join(a.out, "summary.json")):
+        fail(f"no summary.json after SIG{a.signal} (mpiexec exit {p.returncode}; {a.out} has "
+             f"{sorted(os.listdir(a.out))})")
     s = json.load(open(os.path.join(a.out, "summary.json")))
     if s.get("exit_status") not in codes or not os.path.exists(os.path.join(a.out, "checkpoint.h5")):
         fail(f"no summary exit_status in {codes} or no checkpoint after SIG{a.signal}")

@@ -57,7 +57,8 @@ static PetscErrorCode RunOptionsRead(RunOptions *o) {
                              "", o->diagnostics_every, &o->diagnostics_every, NULL));
   PetscCall(PetscOptionsReal("-checkpoint_every",
                              "Checkpoint interval [s] (0: at the end, on failure and on "
-                             "SIGINT/SIGTERM only)",
+                             "SIGINT/SIGTERM only; through mpiexec, export "
+                             "OMPI_MCA_odls_base_sigkill_timeout=60 so that the ranks can write it)",
                              "", o->checkpoint_every, &o->checkpoint_every, NULL));
   PetscCall(PetscOptionsInt("-monitor_every", "Monitor line every N steps (0: every 1% of t_end)", "",
                             o->monitor_every, &o->monitor_every, NULL));
