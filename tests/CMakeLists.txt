@@ -246,6 +246,8 @@ cli_error(malformed_options_file 1 "malformed.opts line 1: one option per line" 
           ${CMAKE_CURRENT_BINARY_DIR}/malformed.opts)
 cli_error(sgs_without_viscosity 1 "needs effect viscosity" -options_file ${CMAKE_CURRENT_BINARY_DIR}/inviscid.opts
           -les_sgs dynamic)
+cli_error(viscosity_mean_without_viscosity 1 "option -les_viscosity_mean arithmetic: needs effect viscosity"
+          -options_file ${CMAKE_CURRENT_BINARY_DIR}/inviscid.opts -les_viscosity_mean arithmetic)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/weightless.opts "-domain_lx 2\n-domain_ly 0.2\n-effects viscosity,interface
 -dense_rho 1012\n-ambient_rho 998\n-dense_nu 1e-6\n-ambient_nu 1e-6\n-dense_region 0,0,0.3,0.2\n-t_end 1\n")
 cli_error(dt_gravity_without_gravity 1 "option -les_dt_gravity measured: needs effect gravity" -options_file

@@ -26,9 +26,9 @@ public:
     // Courant 1.32). Under -les_dt_gravity measured, after the first step a is the largest face acceleration
     // of the last step, (u^n - u^{n-1}) / dt_old, and at least the buoyancy the dense fluid is given: a wall
     // impact shortens the step, a slumping column is no longer held at the start-up bound (1/29 of the step
-    // for water under air, 3.9e-4 s on 5 mm cells at Courant 0.07-0.22). Not the default: a water/air rest,
-    // whose air-side disturbance at the interface grows under either bound (tests/verification/flow.cmake),
-    // grows much faster at the longer step.
+    // for water under air, 3.9e-4 s on 5 mm cells at Courant 0.07-0.22). A water/air rest stays at rest
+    // under either bound (tests/verification/flow.cmake; it did not while the shear stress took the
+    // arithmetic corner viscosity, and grew faster at the longer step).
     const Scene &sc = *s.scene;
     PetscFunctionBeginUser;
     if (!sc.TwoPhase() || sc.gprime <= 0) PetscFunctionReturn(PETSC_SUCCESS);

@@ -23,6 +23,7 @@ const char *const convection_names[] = {"quick", "vanleer", "upwind"};
 const char *const time_names[] = {"bdf2", "euler"};
 const char *const sgs_names[] = {"none", "smagorinsky", "dynamic"};
 const char *const viscous_names[] = {"explicit", "implicit"};
+const char *const viscosity_mean_names[] = {"harmonic", "arithmetic"};
 const char *const normal_names[] = {"youngs", "myc", "elvira"};
 const char *const dt_gravity_names[] = {"startup", "measured"};
 const char *const gradient_names[] = {"second", "fourth"};
@@ -48,7 +49,8 @@ public:
 
 private:
   PetscInt nx_ = 200, ny_ = 20, convection_ = 1, time_ = 0, sgs_ = 0, viscous_ = 0, gradient_ = 0,
-           dt_gravity_ = 0;
+           dt_gravity_ = 0, viscosity_mean_ = 0;
+  PetscBool viscosity_mean_set_ = PETSC_FALSE;
   PetscReal cfl_ = 0.3, cfl_max_ = 0.9, growth_ = 1.2;
   LesState s_;
   Projection ppe_;
@@ -100,13 +102,13 @@ PetscErrorCode LesMethod::SetFromOptions() {
                              "", cfl_max_, &cfl_max_, NULL));
   PetscCall(PetscOptionsReal("-les_dt_growth", "Largest ratio of one adaptive step to the previous", "",
                              growth_, &growth_, NULL));
-  PetscCall(
-      PetscOptionsEList("-les_dt_gravity",
-                        "Body-force step limit 0.5 sqrt(dx / a): startup (a = the scene's g', every step; "
-                        "default), measured (a = the last step's largest acceleration, at least the "
-                        "applied buoyancy: 2x fewer steps in a dam break; a water/air rest then grows to "
-                        "0.2 m/s by t = 20 s, against 4e-5 m/s, see tests/verification/flow.cmake)",
-                        "", dt_gravity_names, 2, dt_gravity_names[dt_gravity_], &dt_gravity_, NULL));
+  PetscCall(PetscOptionsEList(
+      "-les_dt_gravity",
+      "Body-force step limit 0.5 sqrt(dx / a): startup (a = the scene's g', every step; "
+      "default), measured (a = the last step's largest acceleration, at least the "
+      "applied buoyancy: 2x fewer steps in a dam break; a water/air rest stays at rest under "
+      "both, see tests/verification/flow.cmake)",
+      "", dt_gravity_names, 2, dt_gravity_names[dt_gravity_], &dt_gravity_, NULL));
   PetscCall(
       PetscOptionsEList("-les_convection",
                         "Convection scheme: vanleer (TVD, bounded; default: QUICK's overshoots drive air "
@@ -129,6 +131,14 @@ PetscErrorCode LesMethod::SetFromOptions() {
                               "Viscous term: explicit (no solve; limit on dt), implicit (the "
                               "paper's; solved by the mom_ KSP)",
                               "", viscous_names, 2, viscous_names[viscous_], &viscous_, NULL));
+  PetscCall(PetscOptionsEList(
+      "-les_viscosity_mean",
+      "Viscosity at the cell corners, where the shear stress lives: harmonic (default: a water/air rest "
+      "stays "
+      "at rest), arithmetic (the water's viscosity reaches into the air's first row and a disturbance there "
+      "grows from round-off, e-folding in 1.4 s on 5 mm cells)",
+      "", viscosity_mean_names, 2, viscosity_mean_names[viscosity_mean_], &viscosity_mean_,
+      &viscosity_mean_set_));
   PetscOptionsEnd();
   DcCheckInput(nx_ >= 4 && ny_ >= 4, "options -les_nx %d, -les_ny %d: need at least 4 cells each way",
                (int)nx_, (int)ny_);
@@ -166,6 +176,10 @@ PetscErrorCode LesMethod::SetUp(const Scene &scene) {
                "-ambient_rho 1.2)");
   s_.scene = &scene;
   s_.viscous_implicit = viscous_ == 1 ? PETSC_TRUE : PETSC_FALSE;
+  s_.viscosity_harmonic = viscosity_mean_ == 0 ? PETSC_TRUE : PETSC_FALSE;
+  DcCheckInput(!viscosity_mean_set_ || scene.effects.Has("viscosity"),
+               "option -les_viscosity_mean %s: needs effect viscosity in -effects (-effects %s)",
+               viscosity_mean_names[viscosity_mean_], scene.effects.Joined().c_str());
   s_.gravity_dt_measured = dt_gravity_ == 1 ? PETSC_TRUE : PETSC_FALSE;
   DcCheckInput(dt_gravity_ == 0 || scene.effects.Has("gravity"),
                "option -les_dt_gravity measured: needs effect gravity in -effects (-effects %s)",
@@ -692,6 +706,8 @@ void LesMethod::Describe(Json *j) const {
   j->Obj("grid", grid);
   j->Str("les_convection", convection_names[convection_]).Str("les_time", time_names[time_]);
   j->Str("les_sgs", sgs_names[sgs_]).Num("les_cfl", cfl_).Str("les_viscous", viscous_names[viscous_]);
+  if (s_.scene && s_.scene->effects.Has("viscosity"))
+    j->Str("les_viscosity_mean", viscosity_mean_names[viscosity_mean_]);
   j->Str("les_gradient", gradient_names[gradient_])
       .Str("les_vof_normal", normal_names[s_.vof_normal])
       .Int("ppe_pc_builds", ppe_.Rebuilds());

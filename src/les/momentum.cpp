@@ -69,7 +69,7 @@ PetscErrorCode ConvectionTerm(const LesGrid &g, Convection s, Vec Ul, Vec Vl, Ve
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode ViscousTerm(const LesGrid &g, Vec Ul, Vec Vl, Vec MUl, Vec RHOl, Vec Nu, Vec Nv,
+PetscErrorCode ViscousTerm(const LesGrid &g, Vec Ul, Vec Vl, Vec MUl, Vec RHOl, Vec Nu, Vec Nv, bool harmonic,
                            bool transpose_only) {
   PetscScalar **u, **v, **mu, **rho, **nu, **nv;
   PetscFunctionBeginUser;
@@ -84,9 +84,7 @@ PetscErrorCode ViscousTerm(const LesGrid &g, Vec Ul, Vec Vl, Vec MUl, Vec RHOl, 
   // Full stress: tau_xx = 2 mu u_x, tau_yy = 2 mu v_y, tau_xy = mu (u_y + v_x). Transposed part only:
   // tau_xx = mu u_x, tau_yy = mu v_y, and tau_xy = mu v_x in the u equation, mu u_y in the v equation.
   const double n2 = transpose_only ? 1 : 2, cu = transpose_only ? 0 : 1;
-  auto corner_mu = [&](PetscInt i, PetscInt j) {
-    return 0.25 * (mu[j][i] + mu[j][i - 1] + mu[j - 1][i] + mu[j - 1][i - 1]);
-  };
+  auto corner_mu = [&](PetscInt i, PetscInt j) { return CornerViscosity(mu, i, j, harmonic); };
   auto txy_u = [&](PetscInt i, PetscInt j) { // in the u equation
     return corner_mu(i, j) * (cu * (u[j][i] - u[j - 1][i]) * idy + (v[j][i] - v[j][i - 1]) * idx);
   };

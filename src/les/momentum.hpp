@@ -13,8 +13,19 @@ PetscErrorCode ConvectionTerm(const LesGrid &g, Convection scheme, Vec Ul, Vec V
 // Nu, Nv += viscous acceleration with cell viscosity MUl and density RHOl (both ghosted). With
 // transpose_only, only div(mu grad(u)^T) / rho: the part left explicit when div(mu grad u) / rho is implicit
 // (viscous_implicit.hpp).
-PetscErrorCode ViscousTerm(const LesGrid &g, Vec Ul, Vec Vl, Vec MUl, Vec RHOl, Vec Nu, Vec Nv,
+PetscErrorCode ViscousTerm(const LesGrid &g, Vec Ul, Vec Vl, Vec MUl, Vec RHOl, Vec Nu, Vec Nv, bool harmonic,
                            bool transpose_only = false);
+// The viscosity at the corner (x_i, y_j) of four cells, where tau_xy lives: their harmonic mean (default) or
+// their arithmetic mean. The harmonic mean is the one that carries a shear stress across a layer (resistances
+// in series, as Patankar 1980, sec. 4.2-3, argues for the conductivity at a control-volume face). With the
+// arithmetic mean the water's viscosity reaches into the first row of air above a water/air interface (mu ~
+// mu_w / 2, 28 times the air's), and a rest state grows a disturbance in that row from round-off (e-folding
+// in 1.4 s on 5 mm cells, twice as fast on 2.5 mm; tests/verification/flow.cmake).
+inline double CornerViscosity(const PetscScalar *const *mu, PetscInt i, PetscInt j, bool harmonic) {
+  const double a = mu[j][i], b = mu[j][i - 1], c = mu[j - 1][i], d = mu[j - 1][i - 1];
+  if (!harmonic) return 0.25 * (a + b + c + d);
+  return a > 0 && b > 0 && c > 0 && d > 0 ? 4 / (1 / a + 1 / b + 1 / c + 1 / d) : 0.0;
+}
 // Largest |u|/dx + |v|/dy over the owned cells (global max), from the ghosted velocities.
 PetscErrorCode MaxRate(const LesGrid &g, Vec Ul, Vec Vl, PetscReal *rate);
 // Whether the face of u(i,j) / v(i,j) is a boundary face with a fixed normal velocity.

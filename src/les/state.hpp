@@ -20,6 +20,7 @@ struct LesState {
   PetscInt parity = 0;                         // VOF sweep order, alternating every step
   PetscInt vof_normal = 0;                     // VofNormal: 0 Youngs, 1 MYC
   PetscBool viscous_implicit = PETSC_FALSE;    // -les_viscous implicit: div(mu grad u) by the mom_ KSP
+  PetscBool viscosity_harmonic = PETSC_TRUE;   // -les_viscosity_mean: the shear stress's corner viscosity
   PetscBool gravity_dt_measured = PETSC_FALSE; // -les_dt_gravity measured: the last step's acceleration
 };
 

@@ -6,7 +6,8 @@
 namespace dcflow {
 namespace {
 
-// viscosity: div(2 mu D(u)) / rho with the two fluids' molecular viscosities (momentum.hpp). Explicit by
+// viscosity: div(2 mu D(u)) / rho with the two fluids' molecular viscosities (momentum.hpp), the shear stress
+// with the corner viscosity of -les_viscosity_mean (CornerViscosity). Explicit by
 // default, with the limit dt <= 1 / (4 nu_max (1/dx^2 + 1/dy^2)) (half the forward-Euler bound, for the BDF2
 // extrapolation); with -les_viscous implicit the part div(mu grad u) is solved by the mom_ KSP
 // (viscous_implicit.hpp) and only the transposed part stays explicit, with no viscous limit.
@@ -18,7 +19,8 @@ public:
     PetscCall(LogEvent("Viscosity", &ev_));
     nu_max_ = PetscMax(s.scene->dense.nu, s.scene->ambient.nu);
     implicit_ = s.viscous_implicit;
-    if (implicit_) PetscCall(solver_.SetUp(s.g));
+    harmonic_ = s.viscosity_harmonic;
+    if (implicit_) PetscCall(solver_.SetUp(s.g, harmonic_));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
   PetscErrorCode Destroy() override { return implicit_ ? solver_.Destroy() : PETSC_SUCCESS; }
@@ -36,7 +38,7 @@ public:
   PetscErrorCode Explicit(LesState &s, Vec Nu, Vec Nv) override {
     PetscFunctionBeginUser;
     PetscCall(PetscLogEventBegin(ev_, 0, 0, 0, 0));
-    PetscCall(ViscousTerm(s.g, s.Ul, s.Vl, s.MUl, s.RHOl, Nu, Nv, implicit_));
+    PetscCall(ViscousTerm(s.g, s.Ul, s.Vl, s.MUl, s.RHOl, Nu, Nv, harmonic_, implicit_));
     PetscCall(PetscLogEventEnd(ev_, 0, 0, 0, 0));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
@@ -44,7 +46,7 @@ public:
 private:
   PetscLogEvent ev_ = 0;
   PetscReal nu_max_ = 0;
-  bool implicit_ = false;
+  bool implicit_ = false, harmonic_ = true;
   ImplicitViscous solver_;
 };
 

@@ -5,9 +5,10 @@
 
 namespace dcflow {
 
-PetscErrorCode ImplicitViscous::SetUp(const LesGrid &g) {
+PetscErrorCode ImplicitViscous::SetUp(const LesGrid &g, bool harmonic) {
   PC pc;
   PetscFunctionBeginUser;
+  harmonic_ = harmonic;
   PetscCall(SolverCheckTypes("mom_"));
   PetscCall(LogEvent("MomSolve", &ev_));
   PetscCall(DMCreateMatrix(g.dap, &A_));
@@ -54,9 +55,7 @@ PetscErrorCode ImplicitViscous::Assemble(const LesGrid &g, Vec MUl, Vec RHOl, Pe
   if (g.bc[Right] == Bc::Outflow) PetscCall(DMDAVecGetArrayRead(g.da, g.Ubl[0], &ub));
   if (g.bc[Top] == Bc::Outflow) PetscCall(DMDAVecGetArrayRead(g.da, g.Ubl[1], &vb));
   const double idx2 = 1 / (g.dx * g.dx), idy2 = 1 / (g.dy * g.dy);
-  auto cmu = [&](PetscInt i, PetscInt j) {
-    return 0.25 * (mu[j][i] + mu[j][i - 1] + mu[j - 1][i] + mu[j - 1][i - 1]);
-  };
+  auto cmu = [&](PetscInt i, PetscInt j) { return CornerViscosity(mu, i, j, harmonic_); };
   for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
     for (PetscInt i = g.xs; i < g.xs + g.xm; ++i) {
       MatStencil row = {0, j, i, 0}, col[5];

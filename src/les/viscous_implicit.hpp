@@ -13,7 +13,7 @@ namespace dcflow {
 
 class ImplicitViscous {
 public:
-  PetscErrorCode SetUp(const LesGrid &g);
+  PetscErrorCode SetUp(const LesGrid &g, bool harmonic); // harmonic: CornerViscosity's mean (momentum.hpp)
   PetscErrorCode Destroy();
   PetscErrorCode Solve(const LesGrid &g, Vec MUl, Vec RHOl, PetscReal k, Vec Us, Vec Vs, PetscInt *its,
                        bool *ok, std::string *what);
@@ -23,6 +23,7 @@ private:
   Mat A_ = nullptr;
   Vec b_ = nullptr, x_ = nullptr;
   PetscLogEvent ev_ = 0;
+  bool harmonic_ = true;
   PetscErrorCode Assemble(const LesGrid &g, Vec MUl, Vec RHOl, PetscReal k, int comp, Vec Xs);
 };
 

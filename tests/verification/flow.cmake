@@ -18,26 +18,27 @@ dcflow_test(verification_rest_salt "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_D
             ${DCFLOW} "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/rest_salt -n 2 -- ${REST} -dt 0.01)
 
 # The same at density ratio ~830: water 1000 kg/m^3 (nu 1e-6) under air 1.2 kg/m^3 (nu 1.5e-5, as in
-# dam_break.opts). The adaptive step (the start-up gravity limit 0.5 sqrt(dx / g') = 3.9e-4 s,
-# src/les/gravity.cpp) for t_end = 1 s, 2556 steps. Known defect (issue 6): this rest is not stable for long. Until
-# 2026-12-13 the interface moved with u^n while BDF2 advanced the velocity, which makes an interfacial gravity wave
-# grow by (omega dt)^2 / 4 per radian: from round-off to 0.24-0.27 m/s by t = 12 s at a fixed dt of 3.5-10 ms.
-# With the mid-step extrapolated transport velocity (src/les/les_method.cpp) that is gone, but a growth from the
-# round-off seed that e-folds in ~1.4 s remains (80 x 40, 1 rank). It does not depend on the convection scheme
-# (upwind grows too) or on the time scheme (Euler too). The PPE sets only the seed: with -ppe_ksp_rtol 1e-10,
-# u_max reaches 0.27 m/s by t = 32 s; at the default 1e-8, 3.7e-5 m/s at t = 20 s under hybrid SOR smoothing; under
-# the Chebyshev default, 5.7e-10 at 20 s and 0.28 m/s by 56 s. Slower at 40 x 20 (1.1e-9 at 24 s) and at lower
-# density ratios (1000/12, 1000/120: ~1e-11 at 20-24 s, still rising). So the fixed step of the salt case is not
-# used. ~6 s.
+# dam_break.opts), for 10^4 steps (issue 6): the adaptive step at the start-up gravity limit 0.5 sqrt(dx / g') =
+# 3.9e-4 s (src/les/gravity.cpp) to t_end = 4 s, 10 224 steps; measured u_max / (rtol v1) = 6.1 (bound 30). ~8 s.
 dcflow_test(verification_rest_air "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_DIR}/check_rest.py
             ${DCFLOW} "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/rest_air -n 2 -- ${REST}
-            -dense_rho 1000 -dense_nu 1e-6 -ambient_rho 1.2 -ambient_nu 1.5e-5 -t_end 1)
-# The interface's transport velocity under BDF2: the water/air rest at a fixed dt = 5 ms for 8 s stays below
-# 1e-5 m/s (measured 4.5e-8 on 2 ranks). With the interface moved by u^n instead of the mid-step extrapolation
-# (before 2380405) the interfacial gravity waves grow to 6.1e-4 m/s by then. ~7 s.
+            -dense_rho 1000 -dense_nu 1e-6 -ambient_rho 1.2 -ambient_nu 1.5e-5 -t_end 4)
+# The water/air rest over 30 s at the long steps, where a growing disturbance shows. Until 2026-12-13 the shear
+# stress took the arithmetic mean of the four cells' viscosities at a cell corner (-les_viscosity_mean
+# arithmetic): the first row of air above the interface then feels mu_w / 2, 28 times its own, and a
+# disturbance in that row (wavelength ~8 cells) grew from round-off, e-folding in 1.4 s on 5 mm cells and 0.7 s
+# on 2.5 mm, whatever the convection scheme, the time scheme or the step (2e-4 .. 1e-2 s); with no water
+# viscosity it did not grow. With the harmonic mean (src/les/momentum.hpp CornerViscosity) it does not grow:
+#  - -les_dt_gravity measured (steps of 8-11 ms, 2 670 steps): u_max / (rtol v1) = 5.3 (bound 30), the interface
+#    unmoved to 7e-11; with the arithmetic mean 0.25 m/s by t = 30 s and the interface moved 0.16 of a cell
+#    (3 of 6 checks fail). ~3 s.
+#  - a fixed dt = 5 ms (6 000 steps): u_max 7.5e-9 m/s (bound 1e-7); with the arithmetic mean 1.7e-6. ~5 s.
+dcflow_test(stability_rest_air_measured "stability;mpi2" ${DCFLOW_PYTHON} ${FLOW_DIR}/check_rest.py
+            ${DCFLOW} "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/rest_air_measured -n 2 -- ${REST}
+            -dense_rho 1000 -dense_nu 1e-6 -ambient_rho 1.2 -ambient_nu 1.5e-5 -t_end 30 -les_dt_gravity measured)
 dcflow_test(stability_rest_air_fixed_dt "stability;mpi2" ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}"
-            -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/rest_air_dt --expect diag.u_max.max=0,1e-5 -- ${REST}
-            -dense_rho 1000 -dense_nu 1e-6 -ambient_rho 1.2 -ambient_nu 1.5e-5 -t_end 8 -dt 0.005)
+            -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/rest_air_dt --expect diag.u_max.max=0,1e-7 -- ${REST}
+            -dense_rho 1000 -dense_nu 1e-6 -ambient_rho 1.2 -ambient_nu 1.5e-5 -t_end 30 -dt 0.005)
 
 # Internal seiche (petsc_options/scenes/internal_seiche.opts): two 0.1 m layers, 1012 under 998, released from a
 # 5 mm step in the interface; the period of the dense fluid's centre-of-mass swing against the linear theory of
