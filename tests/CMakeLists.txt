@@ -138,16 +138,18 @@ include(sph/sph.cmake)
 
 # --- validation: dam break against Martin & Moyce (1952), VOF-LES water/air (ratio 833) --------------------------
 # Mean relative error in Z over the tabulated T the tank allows <= 10 % (the issue's bar; OpenFOAM interFoam on
-# 320 x 120 cells: 11 %). 160 x 60 cells, 2 ranks, ~5 s. The column is released at once (no gate).
+# 320 x 120 cells: 11 %). 160 x 60 cells, 2 ranks, ~5 s. The column is released at once (no gate). Measured
+# 6.56 % with the default step limit (-les_dt_gravity measured, 2026-12-13).
 dcflow_test(validation_dam_break_les "validation;mpi2" ${DCFLOW_PYTHON}
             ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_dam_break.py ${DCFLOW} "${MPIRUN_STR}"
             ${CMAKE_CURRENT_BINARY_DIR}/dam_les -n 2 --max-error 0.10 --
             -options_file ${OPTS}/scenes/dam_break.opts -les_nx 160 -les_ny 60 -t_end 0.3)
-# The same under -les_dt_gravity measured (418 steps instead of 767; 6.35 % against 6.48 %).
-dcflow_test(validation_dam_break_les_measured "validation;mpi2" ${DCFLOW_PYTHON}
+# The same under the start-up step limit on every step (-les_dt_gravity startup: 767 steps instead of 418;
+# 6.59 %).
+dcflow_test(validation_dam_break_les_startup "validation;mpi2" ${DCFLOW_PYTHON}
             ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_dam_break.py ${DCFLOW} "${MPIRUN_STR}"
-            ${CMAKE_CURRENT_BINARY_DIR}/dam_les_measured -n 2 --max-error 0.10 --
-            -options_file ${OPTS}/scenes/dam_break.opts -les_nx 160 -les_ny 60 -t_end 0.3 -les_dt_gravity measured)
+            ${CMAKE_CURRENT_BINARY_DIR}/dam_les_startup -n 2 --max-error 0.10 --
+            -options_file ${OPTS}/scenes/dam_break.opts -les_nx 160 -les_ny 60 -t_end 0.3 -les_dt_gravity startup)
 
 # The same with the PPE on CG + GAMG (solvers/ppe_gamg.opts) at 320 x 120: with GAMG's reused smoothed-aggregation
 # eigenvalue estimate the Chebyshev smoother turned indefinite at t = 0.287 s (DIVERGED_INDEFINITE_PC); the file
@@ -205,19 +207,21 @@ print('1 passed, 0 failed')\"")
 include(verification/droplet.cmake)
 
 # Water/air dam break (ratio 833) through the impact on the far wall and the overturning wave (t = 1 s, T = 14):
-# no NaN (exit 0), the VOF bounded without clipping, mass conserved; the pressure peak is printed (p_max).
+# no NaN (exit 0), the VOF bounded without clipping, mass conserved; the pressure peak is printed (p_max). With
+# the default step limit, from the measured acceleration (-les_dt_gravity measured): the Courant number under
+# 0.9, in fewer steps than the start-up bound g' = 8165 m/s^2 on every step (measured 885 against 1 812; the
+# bound of 1 000 fails if the default is not measured).
 dcflow_test(stability_dam_break_impact "stability;mpi2" ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}"
             -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/dam_impact --expect diag.f_clip.max=0,1e-9
-            --expect diag.mass_dense.relchange=0,1e-9 --expect diag.p_max.max=0,1e5 --
-            -options_file ${OPTS}/scenes/dam_break.opts -les_nx 80 -les_ny 30 -t_end 1.0)
-# The same with the step limited by the measured acceleration (-les_dt_gravity measured) instead of the start-up
-# bound g' = 8165 m/s^2: as stable through the impact, the Courant number under 0.9, in fewer steps (measured 885
-# against 1 812 with the default; the bound of 1 000 fails if the option is ignored).
-dcflow_test(stability_dam_break_impact_measured "stability;mpi2" ${DCTEST} run --dcflow ${DCFLOW}
-            --mpiexec "${MPIRUN_STR}" -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/dam_impact_measured
-            --expect diag.f_clip.max=0,1e-9 --expect diag.mass_dense.relchange=0,1e-9 --expect diag.p_max.max=0,1e5
+            --expect diag.mass_dense.relchange=0,1e-9 --expect diag.p_max.max=0,1e5
             --expect diag.cfl.max=0,0.9 --expect steps=1,1000 --
-            -options_file ${OPTS}/scenes/dam_break.opts -les_nx 80 -les_ny 30 -t_end 1.0 -les_dt_gravity measured)
+            -options_file ${OPTS}/scenes/dam_break.opts -les_nx 80 -les_ny 30 -t_end 1.0)
+# The same under the start-up bound on every step (-les_dt_gravity startup).
+dcflow_test(stability_dam_break_impact_startup "stability;mpi2" ${DCTEST} run --dcflow ${DCFLOW}
+            --mpiexec "${MPIRUN_STR}" -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/dam_impact_startup
+            --expect diag.f_clip.max=0,1e-9 --expect diag.mass_dense.relchange=0,1e-9 --expect diag.p_max.max=0,1e5
+            --expect steps=1500,3000 --
+            -options_file ${OPTS}/scenes/dam_break.opts -les_nx 80 -les_ny 30 -t_end 1.0 -les_dt_gravity startup)
 # The adaptive step at 0.9 of the VOF's bound (Courant 0.45 of 0.5) stays stable through the lock exchange.
 dcflow_test(stability_cfl_at_limit "stability;mpi2" ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}"
             -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/cfl_limit --expect diag.kinetic_energy.max=0,0.70

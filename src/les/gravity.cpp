@@ -20,15 +20,16 @@ public:
   }
   PetscErrorCode StableDt(LesState &s, DtLimit *lim) override {
     // Fluid gains a dt in one step; keep the Courant number of that gain, a dt^2 / dx, below 1/4. The
-    // start-up bound (-les_dt_gravity startup, the default, on every step) is the scene's g' = g (rho_d -
-    // rho_a) / rho_a: the ambient next to the dense fluid can be driven that hard (water under air: 8165
-    // m/s^2; the applied buoyancy g (1 - rho_a / rho_d) instead let the dam break's first step reach
-    // Courant 1.32). Under -les_dt_gravity measured, after the first step a is the largest face acceleration
-    // of the last step, (u^n - u^{n-1}) / dt_old, and at least the buoyancy the dense fluid is given: a wall
-    // impact shortens the step, a slumping column is no longer held at the start-up bound (1/29 of the step
-    // for water under air, 3.9e-4 s on 5 mm cells at Courant 0.07-0.22). A water/air rest stays at rest
-    // under either bound (tests/verification/flow.cmake; it did not while the shear stress took the
-    // arithmetic corner viscosity, and grew faster at the longer step).
+    // start-up bound (-les_dt_gravity startup on every step; the first step under measured) is the scene's
+    // g' = g (rho_d - rho_a) / rho_a: the ambient next to the dense fluid can be driven that hard (water
+    // under air: 8165 m/s^2; the applied buoyancy g (1 - rho_a / rho_d) instead let the dam break's first
+    // step reach Courant 1.32). Under -les_dt_gravity measured (the default), after the first step a is the
+    // largest face acceleration of the last step, (u^n - u^{n-1}) / dt_old, and at least the buoyancy the
+    // dense fluid is given: a wall impact shortens the step, a slumping column is no longer held at the
+    // start-up bound (1/29 of the step for water under air, 3.9e-4 s on 5 mm cells at Courant 0.07-0.22). A
+    // water/air rest stays at rest under either bound (tests/verification/flow.cmake). Measured was not the
+    // default while the shear stress took the arithmetic corner viscosity: that rest grew, and faster at the
+    // longer step.
     const Scene &sc = *s.scene;
     PetscFunctionBeginUser;
     if (!sc.TwoPhase() || sc.gprime <= 0) PetscFunctionReturn(PETSC_SUCCESS);

@@ -49,8 +49,8 @@ public:
 
 private:
   PetscInt nx_ = 200, ny_ = 20, convection_ = 1, time_ = 0, sgs_ = 0, viscous_ = 0, gradient_ = 0,
-           dt_gravity_ = 0, viscosity_mean_ = 0;
-  PetscBool viscosity_mean_set_ = PETSC_FALSE;
+           dt_gravity_ = 1, viscosity_mean_ = 0;
+  PetscBool viscosity_mean_set_ = PETSC_FALSE, dt_gravity_set_ = PETSC_FALSE;
   PetscReal cfl_ = 0.3, cfl_max_ = 0.9, growth_ = 1.2;
   LesState s_;
   Projection ppe_;
@@ -104,11 +104,11 @@ PetscErrorCode LesMethod::SetFromOptions() {
                              growth_, &growth_, NULL));
   PetscCall(PetscOptionsEList(
       "-les_dt_gravity",
-      "Body-force step limit 0.5 sqrt(dx / a): startup (a = the scene's g', every step; "
-      "default), measured (a = the last step's largest acceleration, at least the "
-      "applied buoyancy: 2x fewer steps in a dam break; a water/air rest stays at rest under "
-      "both, see tests/verification/flow.cmake)",
-      "", dt_gravity_names, 2, dt_gravity_names[dt_gravity_], &dt_gravity_, NULL));
+      "Body-force step limit 0.5 sqrt(dx / a): measured (default; a = the last step's largest "
+      "acceleration, at least the applied buoyancy: half the steps of startup in a dam break), startup "
+      "(a = the scene's g', on every step: 8165 m/s^2 for water under air); a water/air rest stays at rest "
+      "under both (tests/verification/flow.cmake)",
+      "", dt_gravity_names, 2, dt_gravity_names[dt_gravity_], &dt_gravity_, &dt_gravity_set_));
   PetscCall(
       PetscOptionsEList("-les_convection",
                         "Convection scheme: vanleer (TVD, bounded; default: QUICK's overshoots drive air "
@@ -181,9 +181,9 @@ PetscErrorCode LesMethod::SetUp(const Scene &scene) {
                "option -les_viscosity_mean %s: needs effect viscosity in -effects (-effects %s)",
                viscosity_mean_names[viscosity_mean_], scene.effects.Joined().c_str());
   s_.gravity_dt_measured = dt_gravity_ == 1 ? PETSC_TRUE : PETSC_FALSE;
-  DcCheckInput(dt_gravity_ == 0 || scene.effects.Has("gravity"),
-               "option -les_dt_gravity measured: needs effect gravity in -effects (-effects %s)",
-               scene.effects.Joined().c_str());
+  DcCheckInput(!dt_gravity_set_ || scene.effects.Has("gravity"),
+               "option -les_dt_gravity %s: needs effect gravity in -effects (-effects %s)",
+               dt_gravity_names[dt_gravity_], scene.effects.Joined().c_str());
   DcCheckInput(viscous_ == 0 || scene.effects.Has("viscosity"),
                "option -les_viscous implicit: needs effect viscosity in -effects (-effects %s)",
                scene.effects.Joined().c_str());
@@ -706,6 +706,7 @@ void LesMethod::Describe(Json *j) const {
   j->Obj("grid", grid);
   j->Str("les_convection", convection_names[convection_]).Str("les_time", time_names[time_]);
   j->Str("les_sgs", sgs_names[sgs_]).Num("les_cfl", cfl_).Str("les_viscous", viscous_names[viscous_]);
+  if (s_.scene && s_.scene->effects.Has("gravity")) j->Str("les_dt_gravity", dt_gravity_names[dt_gravity_]);
   if (s_.scene && s_.scene->effects.Has("viscosity"))
     j->Str("les_viscosity_mean", viscosity_mean_names[viscosity_mean_]);
   j->Str("les_gradient", gradient_names[gradient_])

@@ -19,17 +19,18 @@ dcflow_test(verification_rest_salt "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_D
 
 # The same at density ratio ~830: water 1000 kg/m^3 (nu 1e-6) under air 1.2 kg/m^3 (nu 1.5e-5, as in
 # dam_break.opts), for 10^4 steps (issue 6): the adaptive step at the start-up gravity limit 0.5 sqrt(dx / g') =
-# 3.9e-4 s (src/les/gravity.cpp) to t_end = 4 s, 10 224 steps; measured u_max / (rtol v1) = 6.1 (bound 30). ~8 s.
+# 3.9e-4 s (-les_dt_gravity startup, src/les/gravity.cpp) to t_end = 4 s, 10 224 steps; measured u_max /
+# (rtol v1) = 6.1 (bound 30). ~8 s.
 dcflow_test(verification_rest_air "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_DIR}/check_rest.py
             ${DCFLOW} "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/rest_air -n 2 -- ${REST}
-            -dense_rho 1000 -dense_nu 1e-6 -ambient_rho 1.2 -ambient_nu 1.5e-5 -t_end 4)
+            -dense_rho 1000 -dense_nu 1e-6 -ambient_rho 1.2 -ambient_nu 1.5e-5 -t_end 4 -les_dt_gravity startup)
 # The water/air rest over 30 s at the long steps, where a growing disturbance shows. Until 2026-12-13 the shear
 # stress took the arithmetic mean of the four cells' viscosities at a cell corner (-les_viscosity_mean
 # arithmetic): the first row of air above the interface then feels mu_w / 2, 28 times its own, and a
 # disturbance in that row (wavelength ~8 cells) grew from round-off, e-folding in 1.4 s on 5 mm cells and 0.7 s
 # on 2.5 mm, whatever the convection scheme, the time scheme or the step (2e-4 .. 1e-2 s); with no water
 # viscosity it did not grow. With the harmonic mean (src/les/momentum.hpp CornerViscosity) it does not grow:
-#  - -les_dt_gravity measured (steps of 8-11 ms, 2 670 steps): u_max / (rtol v1) = 5.3 (bound 30), the interface
+#  - -les_dt_gravity measured (the default; steps of 8-11 ms, 2 670 steps): u_max / (rtol v1) = 5.3 (bound 30), the interface
 #    unmoved to 7e-11; with the arithmetic mean 0.25 m/s by t = 30 s and the interface moved 0.16 of a cell
 #    (3 of 6 checks fail). ~3 s.
 #  - a fixed dt = 5 ms (6 000 steps): u_max 7.5e-9 m/s (bound 1e-7); with the arithmetic mean 1.7e-6. ~5 s.
