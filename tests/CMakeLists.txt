@@ -94,6 +94,16 @@ dcflow_test(cli_dt_collapse "cli;stability" ${DCTEST} error --code 2 --match "ti
 dcflow_test(cli_dt_above_limit "cli;stability" ${DCTEST} error --code 2 --match "CFL blow-up"
             --out ${CMAKE_CURRENT_BINARY_DIR}/cli_dt -- ${MPIRUN} -n 2 ${DCFLOW} ${LOCK} -dt 0.5
             -output_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_dt)
+# An adaptive step that fails the Courant bound is retried from the same state with half the step (-dt_retry,
+# default 4): with -les_cfl_max 0.25 below the step rule's Courant 0.3 the steps near 0.3 fail and pass at half
+# (steps_retried > 0, the run reaches t_end); with -dt_retry 0 the same run ends with the CFL blow-up.
+dcflow_test(stability_dt_retry "stability;mpi2" ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 2
+            --out ${CMAKE_CURRENT_BINARY_DIR}/dt_retry --expect steps_retried=1,100000 --expect t=3,3 -- ${LOCK}
+            -les_cfl_max 0.25 -t_end 3)
+dcflow_test(cli_dt_retry_off "cli;stability" ${DCTEST} error --code 2 --match "CFL blow-up"
+            --out ${CMAKE_CURRENT_BINARY_DIR}/cli_dt_retry -- ${MPIRUN} -n 2 ${DCFLOW} ${LOCK} -les_cfl_max 0.25
+            -dt_retry 0 -t_end 3 -output_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_dt_retry)
+cli_error(dt_retry_negative 1 "option -dt_retry: -1 must be in" ${LOCK} -dt_retry -1)
 dcflow_test(cli_help cli ${MPIRUN} -n 1 ${DCFLOW} -help)
 set_tests_properties(cli_help PROPERTIES PASS_REGULAR_EXPRESSION "-les_convection.*-domain_lx|-domain_lx.*-les_nx")
 

@@ -20,7 +20,7 @@ static void OnSignal(int sig) {
 struct RunOptions {
   std::string method = "les", output_dir, restart;
   PetscReal dt_fixed = 0, dt_min = 0, output_every = 0, diagnostics_every = 0, checkpoint_every = 0;
-  PetscInt monitor_every = 0, max_steps = 0;
+  PetscInt monitor_every = 0, max_steps = 0, dt_retry = 4;
   PetscReal fit[2] = {2.0, 12.0}; // window in t/t0 for the front Froude number fit
 };
 
@@ -36,6 +36,7 @@ static PetscErrorCode RunOptionsRead(RunOptions *o) {
   for (const char *r : reals) PetscCall(OptionCheckReal(r));
   PetscCall(OptionCheckInt("-monitor_every"));
   PetscCall(OptionCheckInt("-max_steps"));
+  PetscCall(OptionCheckInt("-dt_retry"));
   PetscCall(OptionCheckRealArray("-froude_fit"));
   PetscOptionsBegin(PETSC_COMM_WORLD, NULL, "Run: method, time stepping and output", "Driver");
   PetscCall(PetscOptionsEList("-method", "Method", "", names.data(), (PetscInt)names.size(), names[0],
@@ -64,6 +65,11 @@ static PetscErrorCode RunOptionsRead(RunOptions *o) {
                             o->monitor_every, &o->monitor_every, NULL));
   PetscCall(PetscOptionsInt("-max_steps", "Stop after N steps with a checkpoint (0: no limit)", "",
                             o->max_steps, &o->max_steps, NULL));
+  PetscCall(PetscOptionsInt("-dt_retry",
+                            "Adaptive step only: retry a step that fails on the Courant bound (-les_cfl_max, "
+                            "-sph_cfl_max) from the same state with half the step, up to N times (0: fail at "
+                            "once; a fixed -dt always fails at once)",
+                            "", o->dt_retry, &o->dt_retry, NULL));
   PetscCall(PetscOptionsString("-restart", "Continue from this checkpoint (checkpoint.h5 of an earlier run)",
                                "", restart, restart, sizeof restart, NULL));
   PetscCall(PetscOptionsRealArray("-froude_fit",
@@ -75,6 +81,8 @@ static PetscErrorCode RunOptionsRead(RunOptions *o) {
   o->restart = restart;
   if (o->dt_fixed != 0) PetscCall(OptionRequirePositive("-dt", o->dt_fixed));
   PetscCall(OptionRequireNonNegative("-dt_min", o->dt_min));
+  DcCheckInput(o->dt_retry >= 0 && o->dt_retry <= 30, "option -dt_retry: %d must be in [0, 30]",
+               (int)o->dt_retry);
   PetscCall(OptionRequireNonNegative("-output_every", o->output_every));
   PetscCall(OptionRequireNonNegative("-diagnostics_every", o->diagnostics_every));
   PetscCall(OptionRequireNonNegative("-checkpoint_every", o->checkpoint_every));
@@ -125,7 +133,7 @@ private:
   LogStages stages_{};
   MPI_Comm comm_ = PETSC_COMM_WORLD;
   PetscMPIInt rank_ = 0, size_ = 1;
-  PetscInt step_ = 0, ppe_its_ = 0, snap_index_ = 0;
+  PetscInt step_ = 0, ppe_its_ = 0, snap_index_ = 0, retries_ = 0;
   PetscReal t_ = 0, dt_ = 0, cfl_ = 0, wall_offset_ = 0;
   double wall0_ = 0;
   std::string dt_by_ = "-";
@@ -327,7 +335,11 @@ PetscErrorCode Run::Summary(int status, const std::string &message) {
   domain.Num("lx", scene_.lx).Num("ly", scene_.ly);
   j.Str("method", method_ ? method_->Name() : opt_.method).Str("scene", scene_.name).Int("ranks", size_);
   if (method_) method_->Describe(&j);
-  j.Int("steps", step_).Num("t", t_).Num("t_end", scene_.t_end).Num("wall_s", Wall());
+  j.Int("steps", step_)
+      .Int("steps_retried", retries_)
+      .Num("t", t_)
+      .Num("t_end", scene_.t_end)
+      .Num("wall_s", Wall());
   j.StrList("effects", method_ ? method_->ConstructedEffects() : std::vector<std::string>{});
   j.Str("petsc_version", version).Obj("options", o).Int("exit_status", status).Str("exit_message", message);
   j.Num("front_x", diag_.front_x).Num("front_x_over_H", scene_.H > 0 ? diag_.front_x / scene_.H : NAN);
@@ -516,6 +528,13 @@ PetscErrorCode Run::Main(int *exit_code) {
     }
     StepResult res;
     PetscCall(method_->Step(t_, dt, &res));
+    // A step the adaptive rule judged stable that fails on the Courant bound (an impact's sudden
+    // acceleration): the method kept its state, so take it again with half the step.
+    for (PetscInt k = 0; !res.ok && res.cfl_blowup && opt_.dt_fixed <= 0 && k < opt_.dt_retry; ++k) {
+      dt *= 0.5, dt_by_ = "retry", ++retries_;
+      res = StepResult();
+      PetscCall(method_->Step(t_, dt, &res));
+    }
     PetscCall(PetscLogStagePop());
     if (!res.ok) {
       PetscCall(Fail(EXIT_NUMERICS, res.what, exit_code));

@@ -23,6 +23,8 @@ struct StepResult {
   std::string what; // on failure: one line saying what failed and what to try
   PetscInt ppe_iterations = 0;
   PetscReal cfl = 0; // advective Courant number of the step taken
+  bool cfl_blowup =
+      false; // failed on the Courant bound (-les_cfl_max / -sph_cfl_max): a shorter step may pass
 };
 
 struct Diagnostics {

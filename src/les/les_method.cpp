@@ -98,7 +98,9 @@ PetscErrorCode LesMethod::SetFromOptions() {
   PetscCall(PetscOptionsInt("-les_ny", "Cells in y", "", ny_, &ny_, NULL));
   PetscCall(PetscOptionsReal("-les_cfl", "Courant number of the adaptive time step (sum over directions)", "",
                              cfl_, &cfl_, NULL));
-  PetscCall(PetscOptionsReal("-les_cfl_max", "Courant number above which a step is a CFL blow-up (fixed -dt)",
+  PetscCall(PetscOptionsReal("-les_cfl_max",
+                             "Courant number above which a step fails: a CFL blow-up under a fixed -dt, a "
+                             "retry with half the step under the adaptive one (-dt_retry)",
                              "", cfl_max_, &cfl_max_, NULL));
   PetscCall(PetscOptionsReal("-les_dt_growth", "Largest ratio of one adaptive step to the previous", "",
                              growth_, &growth_, NULL));
@@ -517,7 +519,7 @@ PetscErrorCode LesMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
                             "CFL blow-up: Courant number %.3g > -les_cfl_max %.3g with dt = %.3e s; "
                             "use a smaller -dt or drop -dt for the adaptive step",
                             (double)res->cfl, (double)cfl_max_, (double)dt));
-    res->ok = false, res->what = msg;
+    res->ok = false, res->what = msg, res->cfl_blowup = true;
     PetscCall(Rollback());
     PetscFunctionReturn(PETSC_SUCCESS);
   }

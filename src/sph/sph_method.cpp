@@ -93,6 +93,17 @@ private:
   PpeSystem sys_;
   // Diagnostics of the last step.
   PetscInt n_surface_ = 0, crossings_ = 0, missed_ = 0;
+  // A fluid particle must never cross a wall: reflect particle a's new position back and stop its normal
+  // motion. Returns the number of walls it had crossed (counted in wall_crossings).
+  int WallGuard(PetscInt a) {
+    const Scene &s = *scene_;
+    int c = 0;
+    if (ctx_.wall[Left] && xn_[a] < 0) xn_[a] = -xn_[a], un_[a] = std::max(un_[a], 0.0), ++c;
+    if (ctx_.wall[Right] && xn_[a] > s.lx) xn_[a] = 2 * s.lx - xn_[a], un_[a] = std::min(un_[a], 0.0), ++c;
+    if (ctx_.wall[Bottom] && yn_[a] < 0) yn_[a] = -yn_[a], vn_[a] = std::max(vn_[a], 0.0), ++c;
+    if (ctx_.wall[Top] && yn_[a] > s.ly) yn_[a] = 2 * s.ly - yn_[a], vn_[a] = std::min(vn_[a], 0.0), ++c;
+    return c;
+  }
   double rho_err_ = 0, ppe_res_ = 0, acc_max_ = 0, body_max_ = 0;
   PetscLogEvent ev_nbr_ = 0, ev_cont_ = 0, ev_grad_ = 0;
 
@@ -171,7 +182,9 @@ PetscErrorCode SphMethod::SetFromOptions() {
       "", buoyancy_names, 3, buoyancy_names[buoyancy_], &buoyancy_, &buoyancy_set_));
   PetscCall(PetscOptionsReal("-sph_cfl", "Courant number of the adaptive time step, |u|max dt / h", "", cfl_,
                              &cfl_, NULL));
-  PetscCall(PetscOptionsReal("-sph_cfl_max", "Courant number above which a step is a CFL blow-up (fixed -dt)",
+  PetscCall(PetscOptionsReal("-sph_cfl_max",
+                             "Courant number above which a step fails: a CFL blow-up under a fixed -dt, a "
+                             "retry with half the step under the adaptive one (-dt_retry)",
                              "", cfl_max_, &cfl_max_, NULL));
   PetscCall(PetscOptionsReal("-sph_dt_growth", "Largest ratio of one adaptive step to the previous", "",
                              growth_, &growth_, NULL));
@@ -876,13 +889,7 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
     un_[a] = us_[a] + dt * ax, vn_[a] = vs_[a] + dt * ay;
     xn_[a] = P_.x[a] + 0.5 * dt * (P_.u[a] + un_[a]);
     yn_[a] = P_.y[a] + 0.5 * dt * (P_.v[a] + vn_[a]);
-    // A fluid particle must never cross a wall: reflect it back and stop its normal motion (counted).
-    const Scene &s = *scene_;
-    if (ctx_.wall[Left] && xn_[a] < 0) xn_[a] = -xn_[a], un_[a] = std::max(un_[a], 0.0), ++cross;
-    if (ctx_.wall[Right] && xn_[a] > s.lx)
-      xn_[a] = 2 * s.lx - xn_[a], un_[a] = std::min(un_[a], 0.0), ++cross;
-    if (ctx_.wall[Bottom] && yn_[a] < 0) yn_[a] = -yn_[a], vn_[a] = std::max(vn_[a], 0.0), ++cross;
-    if (ctx_.wall[Top] && yn_[a] > s.ly) yn_[a] = 2 * s.ly - yn_[a], vn_[a] = std::min(vn_[a], 0.0), ++cross;
+    cross += WallGuard(a);
     umax = std::max(umax, std::hypot(un_[a], vn_[a]));
     amax = std::max(amax, std::hypot(un_[a] - P_.u[a], vn_[a] - P_.v[a]) / dt);
   }
@@ -932,7 +939,7 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
                       "CFL blow-up: Courant number %.3g > -sph_cfl_max %.3g with dt = %.3e s; use a smaller "
                       "-dt or drop -dt for the adaptive step",
                       res->cfl, (double)cfl_max_, (double)dt));
-    res->ok = false, res->what = msg;
+    res->ok = false, res->what = msg, res->cfl_blowup = true;
     PetscFunctionReturn(PETSC_SUCCESS);
   }
   PetscInt gcross, gsurf;
@@ -957,11 +964,15 @@ PetscErrorCode SphMethod::Diagnose(Diagnostics *d) {
   const double bw = 2 * ex_;
   const PetscInt nb = std::max<PetscInt>(1, (PetscInt)std::ceil(s.lx / bw));
   std::vector<double> cnt(2 * nb, 0), gcnt(2 * nb), bx(nb, -1e300), gbx(nb);
-  double loc[2] = {0, 0}, sum[2], mx[4] = {-1e300, 0, -1e300, -1e300}, gmx[4];
+  // loc[2]: fluid particles beyond a wall (the step's guard and the shifting must leave none; issue 6).
+  double loc[3] = {0, 0, 0}, sum[3], mx[4] = {-1e300, 0, -1e300, -1e300}, gmx[4];
   for (PetscInt a = 0; a < P_.n_own; ++a) {
     if (P_.kind[a] != FluidParticle) continue;
     const bool dense = P_.phase[a] == 0;
     const double m = ctx_.mass[a];
+    if ((ctx_.wall[Left] && P_.x[a] < 0) || (ctx_.wall[Right] && P_.x[a] > s.lx) ||
+        (ctx_.wall[Bottom] && P_.y[a] < 0) || (ctx_.wall[Top] && P_.y[a] > s.ly))
+      loc[2] += 1;
     if (dense) loc[0] += m, mx[0] = std::max(mx[0], P_.x[a]);
     loc[1] += 0.5 * m * (P_.u[a] * P_.u[a] + P_.v[a] * P_.v[a]);
     mx[1] = std::max(mx[1], std::hypot(P_.u[a], P_.v[a]));
@@ -973,7 +984,7 @@ PetscErrorCode SphMethod::Diagnose(Diagnostics *d) {
       if (dense) bx[k] = std::max(bx[k], P_.x[a]);
     }
   }
-  PetscCallMPI(MPI_Allreduce(loc, sum, 2, MPI_DOUBLE, MPI_SUM, P_.comm));
+  PetscCallMPI(MPI_Allreduce(loc, sum, 3, MPI_DOUBLE, MPI_SUM, P_.comm));
   PetscCallMPI(MPI_Allreduce(mx, gmx, 4, MPI_DOUBLE, MPI_MAX, P_.comm));
   PetscCallMPI(MPI_Allreduce(cnt.data(), gcnt.data(), 2 * (int)nb, MPI_DOUBLE, MPI_SUM, P_.comm));
   PetscCallMPI(MPI_Allreduce(bx.data(), gbx.data(), (int)nb, MPI_DOUBLE, MPI_MAX, P_.comm));
@@ -1024,6 +1035,7 @@ PetscErrorCode SphMethod::Diagnose(Diagnostics *d) {
               {"rho_err_max", rho_err_},
               {"free_surface", (PetscReal)n_surface_},
               {"wall_crossings", (PetscReal)crossings_},
+              {"in_wall", sum[2]},
               {"nbr_rebuilds", (PetscReal)rebuilds_},
               {"ppe_residual", ppe_res_},
               {"nn_min", gext[0]},

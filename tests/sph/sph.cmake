@@ -146,11 +146,21 @@ dcflow_test(restart_sph_2to1 "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLO
 
 # --- stability (issue 6's hard cases, ISPH) --------------------------------------------------------------------
 # Dam break through the wall impact and the overturning wave to t = 1 s (1 250 particles): no NaN, no particle
-# lost, the step kept under the Courant bound, the pressure peak finite (measured here 1.2e5 Pa, the impact spike;
-# the wall guard reflected 1 967 particle crossings, reported as diag wall_crossings).
+# lost, the step kept under the Courant bound, the pressure peak finite (measured here 3.1e5 Pa, the impact spike;
+# the wall guard reflected 2 774 particle crossings, reported as diag wall_crossings). Known defect (issue 4):
+# the particle shifting after the guard can push a particle just past a wall (diag in_wall, fluid particles
+# beyond a wall: 1 particle at 3 of 1 920 rows of this run). Reflecting it back after the shift changes the
+# trajectory, and the overturning wave then blows up at t = 0.93 s (Courant 1.19; with -dt_retry's halved
+# steps the step collapses at t = 0.953 s instead): this run survives the breaking wave on its exact trajectory.
 dcflow_test(stability_sph_dam_impact "stability;mpi2" ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}"
             -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/sph_impact --expect diag.mass_dense.relchange=0,1e-12
             --expect diag.cfl.max=0,0.3 --expect diag.p_max.max=0,1e6 -- ${SPH_DAM} -sph_dx 0.004 -t_end 1.0)
+# The retry of an adaptive step that fails on the Courant bound (-dt_retry, src/common/driver.cpp) under ISPH:
+# -sph_cfl_max 0.15 below the step rule's 0.2, the dam break at dx = 8 mm to t = 0.2 s (measured 59 retries in
+# 261 steps); the LES twin is stability_dt_retry. ~2 s.
+dcflow_test(stability_sph_dt_retry "stability;mpi2" ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}"
+            -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/sph_dt_retry --expect steps_retried=1,100000 --expect t=0.2,0.2
+            -- ${SPH_DAM} -sph_dx 0.008 -t_end 0.2 -sph_cfl_max 0.15)
 # The real saltwater lock exchange (1012/998, g = 9.81) to t/t0 = 20 (issue 6), dx = 1 cm, 2 ranks, through the
 # front's impact on the end wall and the sloshing after it: no particle lost, the dense mass exact, no speed above
 # 0.5 m/s (measured 0.20; the front moves at 0.074 m/s), the interior spacing without clumping or gaps (nearest
