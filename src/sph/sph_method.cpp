@@ -34,6 +34,7 @@ using namespace sph;
 const char *const kernel_names[] = {"cubic", "wendland"};
 const char *const grad_names[] = {"difference", "colagrossi", "symmetric"}; // -sph_pressure_gradient
 const char *const buoyancy_names[] = {"reduced", "full", "stratified"};
+const char *const negp_names[] = {"keep", "clip"}; // -sph_negative_pressure
 const char *const sgs_names[] = {"none", "smagorinsky"};
 const char *const wall_names[] = {"neumann", "dummy"}; // -sph_wall_pressure (index 0 = neumann)
 
@@ -56,7 +57,8 @@ private:
   PetscReal dx_ = 0.005, hfac_ = 1.3, cfl_ = 0.2, cfl_max_ = 1.0, growth_ = 1.2, skin_ = 1.0,
             fs_thresh_ = 1.5;
   PetscReal shift_ = 2.0, lapcorr_limit_ = 0.5;
-  PetscBool buoyancy_set_ = PETSC_FALSE;
+  PetscBool buoyancy_set_ = PETSC_FALSE, negp_set_ = PETSC_FALSE;
+  PetscInt negp_ = 0; // -sph_negative_pressure
   PetscInt kernel_ = 0, grad_ = 1, buoyancy_ = 2, search_every_ = 20, layers_ = 3, wallp_ = 1;
   PetscBool check_nbrs_ = PETSC_FALSE, correct_ = PETSC_TRUE, lapcorr_ = PETSC_FALSE, relevel_ = PETSC_FALSE,
             relevel_set_ = PETSC_FALSE;
@@ -180,6 +182,12 @@ PetscErrorCode SphMethod::SetFromOptions() {
       "ambient fluid), reduced (the ambient's hydrostatic pressure removed), full (the "
       "paper's: g on every particle; the default without an ambient, where the three agree)",
       "", buoyancy_names, 3, buoyancy_names[buoyancy_], &buoyancy_, &buoyancy_set_));
+  PetscCall(PetscOptionsEList(
+      "-sph_negative_pressure",
+      "Negative pressures in the pressure gradient (eqs. 8-9): clip (taken as 0: a liquid under a void "
+      "cannot pull, and a pull between particles pairs them up; the default with a void ambient, where p is "
+      "absolute), keep (the default with an ambient fluid, where p is relative to a hydrostatic state)",
+      "", negp_names, 2, negp_names[negp_], &negp_, &negp_set_));
   PetscCall(PetscOptionsReal("-sph_cfl", "Courant number of the adaptive time step, |u|max dt / h", "", cfl_,
                              &cfl_, NULL));
   PetscCall(PetscOptionsReal("-sph_cfl_max",
@@ -334,6 +342,17 @@ PetscErrorCode SphMethod::SetUp(const Scene &scene) {
   ctx_.V = ex_ * ey_, ctx_.eta2 = 0.01 * h_ * h_, ctx_.dx = ex_;
   // Without an ambient fluid nothing is removed: the default is then full (reduced would be the same).
   if (scene.Void() && !buoyancy_set_) buoyancy_ = 1;
+  // A pull between particles (p_a + p_b < 0 in eqs. 8-9) pairs them up, and where a plunging jet closes
+  // onto the bed the PPE puts -4e4 Pa next to +1.3e5 Pa: the ISPH dam break through its overturning wave
+  // reached 34 m/s at t = 1 s with the pull kept, 3.4 m/s with it clipped (dx 4 mm).
+  if (!negp_set_) negp_ = scene.Void() && grad_ != 0 ? 1 : 0;
+  DcCheckInput(
+      negp_ == 0 || scene.Void(),
+      "option -sph_negative_pressure clip: needs a void ambient (-ambient_rho 0), where the pressure "
+      "is absolute");
+  DcCheckInput(negp_ == 0 || grad_ != 0,
+               "option -sph_negative_pressure clip: the difference gradient has no pull to clip; use "
+               "-sph_pressure_gradient colagrossi or symmetric");
   ctx_.rho_ref = buoyancy_ == 0 && !scene.Void() ? scene.ambient.rho : 0.0;
   if (buoyancy_ == 2) {
     DcCheckInput(!scene.Void(), "option -sph_buoyancy stratified: needs an ambient fluid (-ambient_rho > 0)");
@@ -870,15 +889,16 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
       const int b = nl_.index[k];
       const double gxk = L[0] * pairGx_[k] + L[1] * pairGy_[k], gyk = L[2] * pairGx_[k] + L[3] * pairGy_[k];
       const bool mirror = wallp_ == 0 && P_.kind[b] != FluidParticle;
-      const double pb = mirror ? pn_[a] + WallJump(a, b, dt) : pn_[b], rb = mirror ? rhot_[a] : rhot_[b],
-                   mb = mirror ? ctx_.mass[a] : ctx_.mass[b];
-      double c;
+      double pb = mirror ? pn_[a] + WallJump(a, b, dt) : pn_[b];
+      const double rb = mirror ? rhot_[a] : rhot_[b], mb = mirror ? ctx_.mass[a] : ctx_.mass[b];
+      double c, pa = pn_[a];
+      if (negp_ == 1) pa = std::max(pa, 0.0), pb = std::max(pb, 0.0);
       if (grad_ == 0)
-        c = V / rhot_[a] * (pb - pn_[a]);
+        c = V / rhot_[a] * (pb - pa);
       else if (grad_ == 1)
-        c = V / rhot_[a] * (pn_[a] + pb);
+        c = V / rhot_[a] * (pa + pb);
       else
-        c = mb * (pn_[a] / (rhot_[a] * rhot_[a]) + pb / (rb * rb));
+        c = mb * (pa / (rhot_[a] * rhot_[a]) + pb / (rb * rb));
       const double fx = -c * gxk, fy = -c * gyk;
       // Walls push only (paper section 5-1): in the forms with p_a + p_b a pull is a negative pressure,
       // dropped (the difference form has no such sign: it is the pressure gradient itself).
@@ -917,6 +937,13 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
       double sx = -D * cx, sy = -D * cy;
       const double len = std::hypot(sx, sy), cap = 0.1 * ex_;
       if (len > cap) sx *= cap / len, sy *= cap / len;
+      // Never past a wall: a shift towards a wall covers at most half the particle's distance from it (the
+      // guard above left it on the fluid side).
+      auto toward = [](double s, double d) { return s > 0.5 * d ? 0.5 * d : s; };
+      if (ctx_.wall[Left]) sx = -toward(-sx, xn_[a]);
+      if (ctx_.wall[Right]) sx = toward(sx, sc.lx - xn_[a]);
+      if (ctx_.wall[Bottom]) sy = -toward(-sy, yn_[a]);
+      if (ctx_.wall[Top]) sy = toward(sy, sc.ly - yn_[a]);
       xn_[a] += sx, yn_[a] += sy;
     }
   }
@@ -1156,6 +1183,7 @@ void SphMethod::Describe(Json *j) const {
   j->Str("sph_ppe", ppe_.TypeName()).Str("sph_pressure_gradient", grad_names[grad_]);
   if (ppe_.type == Ppe::Explicit)
     j->Num("sph_explicit_capped_steps", ppe_.capped).Num("sph_explicit_worst_residual", ppe_.capped_residual);
+  j->Str("sph_negative_pressure", negp_names[negp_]);
   j->Str("sph_buoyancy", buoyancy_names[buoyancy_]).Num("sph_cfl", cfl_).Str("sph_sgs", sgs_names[sgs_]);
   if (sgs_ == 1) j->Num("sph_sgs_cs", sgs_cs_).Num("sph_sgs_nut_max", nut_max_);
   j->Num("sph_shift", shift_)

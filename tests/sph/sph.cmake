@@ -11,6 +11,10 @@ cli_error(sph_omega 1 "option -sph_explicit_omega: 3 must be in \\(0, 2\\)" ${SP
 cli_error(sph_ksp_unused 2 "option -ppe_ksp_type was not used" ${SPH_LOCK} -sph_ppe explicit -ppe_ksp_type cg)
 cli_error(sph_lapcorr_limit 1 "option -sph_laplacian_correction_limit: 2 must be in \\[0, 1\\]" ${SPH_LOCK}
           -sph_laplacian_correction_limit 2)
+cli_error(sph_negative_pressure_ambient 1 "option -sph_negative_pressure clip: needs a void ambient" ${SPH_LOCK}
+          -sph_negative_pressure clip)
+cli_error(sph_negative_pressure_difference 1 "option -sph_negative_pressure clip: the difference gradient"
+          ${SPH_DAM} -sph_pressure_gradient difference -sph_negative_pressure clip)
 cli_error(sph_spacing 1 "more than 5 % apart" ${SPH_LOCK} -sph_dx 0.09)
 set(SPH_POIS -options_file ${OPTS}/scenes/poiseuille.opts -options_file ${OPTS}/methods/sph.opts -sph_dx 5e-5)
 cli_error(periodic_one_side 1 "options -bc_left periodic and -bc_right wall: periodic needs both sides periodic"
@@ -93,13 +97,15 @@ dcflow_test(validation_lock_exchange_sph "validation;mpi2;stability" ${DCTEST} r
             --expect diag.nn_p01.min=0.4,1 --expect diag.nn_p99.max=1,1.3 --expect diag.nn_max.max=1,1.5 --
             ${SPH_LOCK} -sph_dx 0.01)
 # Dam break, void above, 5 000 particles (dx = 2 mm, as the paper's Fig. 2): surge front against Martin & Moyce
-# (1952). Measured here: 7.8 % mean relative error in Z on 2 ranks (the issue's target is 5 %: not met yet).
+# (1952). Measured here: 7.8 % mean relative error in Z on 2 ranks (the issue's target is 5 %: not met yet);
+# 8.47 % with the pull clipped (-sph_negative_pressure clip, the default with a void ambient since 2026-12-13).
 dcflow_test(validation_dam_break_sph "validation;mpi2" ${DCFLOW_PYTHON}
             ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_dam_break.py ${DCFLOW} "${MPIRUN_STR}"
             ${CMAKE_CURRENT_BINARY_DIR}/dam_sph -n 2 --max-error 0.10 -- ${SPH_DAM} -sph_dx 0.002)
 # The same with the Smagorinsky sub-particle-scale model (-sph_sgs smagorinsky, Cs 0.12): 5.41 / 5.31 / 5.25 / 5.41 %
 # at dx 5 / 4 / 3 / 2 mm against laminar 4.32 / 5.27 / 6.02 / 8.02 % (2026-12-13): the error no longer grows with
-# resolution; what is left is the gateless release (+14 % at T = 1.19). dx 3 mm here, ~15 s.
+# resolution; what is left is the gateless release (+14 % at T = 1.19). dx 3 mm here, ~15 s. With the pull
+# clipped (-sph_negative_pressure clip, the default since): 4.72 % at 3 mm, 5.03 % at 2 mm (laminar 8.47 %).
 dcflow_test(validation_dam_break_sph_sgs "validation;mpi2" ${DCFLOW_PYTHON}
             ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_dam_break.py ${DCFLOW} "${MPIRUN_STR}"
             ${CMAKE_CURRENT_BINARY_DIR}/dam_sph_sgs -n 2 --max-error 0.06 -- ${SPH_DAM} -sph_dx 0.003 -sph_sgs smagorinsky)
@@ -145,16 +151,17 @@ dcflow_test(restart_sph_2to1 "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLO
             -sph_dx 0.004)
 
 # --- stability (issue 6's hard cases, ISPH) --------------------------------------------------------------------
-# Dam break through the wall impact and the overturning wave to t = 1 s (1 250 particles): no NaN, no particle
-# lost, the step kept under the Courant bound, the pressure peak finite (measured here 3.1e5 Pa, the impact spike;
-# the wall guard reflected 2 774 particle crossings, reported as diag wall_crossings). Known defect (issue 4):
-# the particle shifting after the guard can push a particle just past a wall (diag in_wall, fluid particles
-# beyond a wall: 1 particle at 3 of 1 920 rows of this run). Reflecting it back after the shift changes the
-# trajectory, and the overturning wave then blows up at t = 0.93 s (Courant 1.19; with -dt_retry's halved
-# steps the step collapses at t = 0.953 s instead): this run survives the breaking wave on its exact trajectory.
+# Dam break through the wall impact, the overturning wave and its plunge onto the bed, to t = 1.5 s (1 250
+# particles): no NaN, no particle lost, no fluid particle ever beyond a wall (diag in_wall: the particle shifting
+# may cover at most half a particle's distance to a wall), no spray (u_max <= 5 m/s: Ritter's front speed
+# 2 sqrt(g H) is 2.8 m/s), the step under the Courant bound, the pressure peak finite. Measured 2026-12-13:
+# in_wall 0, u_max 3.43 m/s, p_max 1.5e4 Pa, Courant <= 0.23, 3 121 steps. The pull clipped out of the pressure
+# gradient (-sph_negative_pressure clip, the default with a void ambient) is what holds the plunge: with it kept,
+# u_max reached 34 m/s at t = 1 s here, and the time step collapsed at dx 5 and 4.5 mm.
 dcflow_test(stability_sph_dam_impact "stability;mpi2" ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}"
             -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/sph_impact --expect diag.mass_dense.relchange=0,1e-12
-            --expect diag.cfl.max=0,0.3 --expect diag.p_max.max=0,1e6 -- ${SPH_DAM} -sph_dx 0.004 -t_end 1.0)
+            --expect diag.in_wall.max=0,0 --expect diag.u_max.max=0,5 --expect diag.cfl.max=0,0.3
+            --expect diag.p_max.max=0,1e5 --expect t=1.5,1.5 -- ${SPH_DAM} -sph_dx 0.004 -t_end 1.5)
 # The retry of an adaptive step that fails on the Courant bound (-dt_retry, src/common/driver.cpp) under ISPH:
 # -sph_cfl_max 0.15 below the step rule's 0.2, the dam break at dx = 8 mm to t = 0.2 s (measured 59 retries in
 # 261 steps); the LES twin is stability_dt_retry. ~2 s.
