@@ -37,10 +37,14 @@ foreach(n 1 2)
     set_tests_properties(unit_xdmf_${xmf}_n${n} PROPERTIES FIXTURES_REQUIRED hdf5_n${n})
   endforeach()
 endforeach()
-# The SGS models on hand-set fields (tests/unit/test_sgs.cpp); the 1- and 2-rank fingerprints agree to 1e-10
-# relative (sums over the cells differ in order only). (No ';' in the script: CMake would split the argument there.)
-dcflow_test(unit_sgs_n1 unit ${MPIRUN} -n 1 $<TARGET_FILE:test_sgs>)
-dcflow_test(unit_sgs_n2 "unit;mpi2" ${MPIRUN} -n 2 $<TARGET_FILE:test_sgs>)
+# The SGS models on hand-set fields (tests/unit/test_sgs.cpp; issue 3's dynamic-Smagorinsky verification, hence
+# also label verification); the 1- and 2-rank fingerprints agree to 1e-10 relative (sums over the cells differ in
+# order only). Measured 2026-12-13: the dynamic model's nu_t in a laminar shear is 0 in the interior (C = 1 would
+# give 2.15e-3 m^2/s); a shear with eddies tilted against it gives a mean coefficient +2.04e-4 (positive); the
+# total viscosity nu + nu_t never falls below 0 (min 0 where clipped: 37 of 4 096 cells of a random field).
+# (No ';' in the script: CMake would split the argument there.)
+dcflow_test(unit_sgs_n1 "unit;verification" ${MPIRUN} -n 1 $<TARGET_FILE:test_sgs>)
+dcflow_test(unit_sgs_n2 "unit;verification;mpi2" ${MPIRUN} -n 2 $<TARGET_FILE:test_sgs>)
 set(SGS_FP "$<TARGET_FILE:test_sgs> | grep fingerprint")
 dcflow_test(unit_sgs_ranks "unit;mpi2" sh -c "a=$(${MPIRUN_STR} -n 1 ${SGS_FP})
 b=$(${MPIRUN_STR} -n 2 ${SGS_FP})
@@ -127,7 +131,8 @@ set_tests_properties(output_les_xdmf PROPERTIES FIXTURES_REQUIRED les_output)
 
 # --- validation: lock exchange, coarse (the paper's grid runs in bench/) ----------------------------------------
 # Fr = U / sqrt(g'H) in [0.40, 0.50]: energy-conserving theory gives 0.5 (Benjamin 1968; Shin, Dalziel & Linden
-# 2004); real currents at Re ~ 1e4 run a few percent to ~15 % slower (no-slip floor).
+# 2004); real currents at Re ~ 1e4 run a few percent to ~15 % slower (no-slip floor). Measured 2026-12-13: Fr 0.4651
+# at 200 x 20, the dense mass kept to 2.0e-11 relative, f in [0, 1].
 dcflow_test(validation_lock_exchange_les "validation;mpi2" ${DCTEST} run --dcflow ${DCFLOW}
             --mpiexec "${MPIRUN_STR}" -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/lock_les
             --expect front_fr=0.40,0.50 --expect diag.mass_dense.relchange=0,1e-9
@@ -149,13 +154,13 @@ include(sph/sph.cmake)
 # --- validation: dam break against Martin & Moyce (1952), VOF-LES water/air (ratio 833) --------------------------
 # Mean relative error in Z over the tabulated T the tank allows <= 10 % (the issue's bar; OpenFOAM interFoam on
 # 320 x 120 cells: 11 %). 160 x 60 cells, 2 ranks, ~5 s. The column is released at once (no gate). Measured
-# 6.56 % with the default step limit (-les_dt_gravity measured, 2026-12-13).
+# 6.59 % in 429 steps with the default step limit (-les_dt_gravity measured, 2026-12-13).
 dcflow_test(validation_dam_break_les "validation;mpi2" ${DCFLOW_PYTHON}
             ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_dam_break.py ${DCFLOW} "${MPIRUN_STR}"
             ${CMAKE_CURRENT_BINARY_DIR}/dam_les -n 2 --max-error 0.10 --
             -options_file ${OPTS}/scenes/dam_break.opts -les_nx 160 -les_ny 60 -t_end 0.3)
-# The same under the start-up step limit on every step (-les_dt_gravity startup: 767 steps instead of 418;
-# 6.59 %).
+# The same under the start-up step limit on every step (-les_dt_gravity startup: 767 steps instead of 429;
+# 6.56 %).
 dcflow_test(validation_dam_break_les_startup "validation;mpi2" ${DCFLOW_PYTHON}
             ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_dam_break.py ${DCFLOW} "${MPIRUN_STR}"
             ${CMAKE_CURRENT_BINARY_DIR}/dam_les_startup -n 2 --max-error 0.10 --
@@ -180,7 +185,7 @@ dcflow_test(effects_listed_have_events "unit;mpi2" ${EV} --out ${CMAKE_CURRENT_B
             --present SGSModel --present Curvature --present SurfaceTension --present MomSolve --present Outflow
             --absent Diffusion -- -options_file ${OPTS}/scenes/lock_exchange_paper.opts
             -options_file ${OPTS}/methods/les_coarse.opts -les_sgs dynamic -les_viscous implicit
-            -bc_right outflow -max_steps 5)
+            -options_file ${OPTS}/solvers/mom_bcgs_ilu.opts -bc_right outflow -max_steps 5)
 
 # --- stability: hard cases stay stable (issue 6) --------------------------------------------------------------------
 # Coarse grid at high Reynolds number (nu = 1e-7, 150 x 15) with and without the dynamic model, to t/t0 = 20: the
