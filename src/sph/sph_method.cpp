@@ -884,6 +884,7 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
     static const double identity[4] = {1, 0, 0, 1};
     const double *L = grad_ == 0 && correct_ ? &corr_[4 * a] : identity;
     double ax = 0, ay = 0;
+    const double pa = negp_ == 1 ? std::max(pn_[a], 0.0) : pn_[a]; // -sph_negative_pressure
     for (int k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k) {
       if (pairF_[k] == 0) continue;
       const int b = nl_.index[k];
@@ -891,8 +892,8 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
       const bool mirror = wallp_ == 0 && P_.kind[b] != FluidParticle;
       double pb = mirror ? pn_[a] + WallJump(a, b, dt) : pn_[b];
       const double rb = mirror ? rhot_[a] : rhot_[b], mb = mirror ? ctx_.mass[a] : ctx_.mass[b];
-      double c, pa = pn_[a];
-      if (negp_ == 1) pa = std::max(pa, 0.0), pb = std::max(pb, 0.0);
+      if (negp_ == 1) pb = std::max(pb, 0.0);
+      double c;
       if (grad_ == 0)
         c = V / rhot_[a] * (pb - pa);
       else if (grad_ == 1)
@@ -939,11 +940,10 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
       if (len > cap) sx *= cap / len, sy *= cap / len;
       // Never past a wall: a shift towards a wall covers at most half the particle's distance from it (the
       // guard above left it on the fluid side).
-      auto toward = [](double s, double d) { return s > 0.5 * d ? 0.5 * d : s; };
-      if (ctx_.wall[Left]) sx = -toward(-sx, xn_[a]);
-      if (ctx_.wall[Right]) sx = toward(sx, sc.lx - xn_[a]);
-      if (ctx_.wall[Bottom]) sy = -toward(-sy, yn_[a]);
-      if (ctx_.wall[Top]) sy = toward(sy, sc.ly - yn_[a]);
+      if (ctx_.wall[Left]) sx = std::max(sx, -0.5 * xn_[a]);
+      if (ctx_.wall[Right]) sx = std::min(sx, 0.5 * (sc.lx - xn_[a]));
+      if (ctx_.wall[Bottom]) sy = std::max(sy, -0.5 * yn_[a]);
+      if (ctx_.wall[Top]) sy = std::min(sy, 0.5 * (sc.ly - yn_[a]));
       xn_[a] += sx, yn_[a] += sy;
     }
   }
