@@ -30,6 +30,7 @@ add_library(dcflow_core STATIC
   sph/ppe.cpp
   sph/gravity.cpp
   sph/viscosity.cpp
+  sph/surface_tension.cpp
 )
 target_include_directories(dcflow_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dcflow_core PUBLIC PkgConfig::PETSc PkgConfig::HDF5 MPI::MPI_CXX Eigen3::Eigen)

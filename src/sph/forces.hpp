@@ -1,7 +1,8 @@
 // The SPH effects that act in the prediction steps of the projection (paper section 2-1), one file each:
 //   gravity.cpp    eq. 1  u~ = u + g dt (with the ambient's hydrostatic part removed: -sph_buoyancy)
 //   viscosity.cpp  eq. 2  the viscous term in the Cleary / Morris form, walls by Morris et al. (1997)
-// Both read the particle set through a Context and update the intermediate velocity of the owned fluid.
+//   surface_tension.cpp   the continuum surface force of multi-phase SPH (Brackbill et al. 1992, Morris 2000)
+// Each reads the particle set through a Context and update the intermediate velocity of the owned fluid.
 #pragma once
 #include "common/scene.hpp"
 #include "sph/kernel.hpp"
@@ -47,5 +48,16 @@ PetscErrorCode ViscosityPredict(const Context &c, double dt, std::vector<double>
 // ghosts); zero elsewhere.
 PetscErrorCode SpsEddyViscosity(const Context &c, double cs, const std::vector<double> &u,
                                 const std::vector<double> &v, std::vector<double> &nut);
+
+// Effect surface_tension: u~ += dt sigma kappa n / rho_m at the positions x^n (surface_tension.cpp), with n
+// the colour gradient and kappa the curvature, kept in w for the diagnostics (kappa of the owned particles,
+// 0 without a normal).
+struct SurfaceTensionWork {
+  // The smoothed colour, its gradient and unit normal (owned and ghosts), the curvature (owned first).
+  std::vector<double> colour, nx, ny, ux, uy, kappa;
+  double kappa_max = 0; // the largest |kappa| of this rank's particles
+};
+PetscErrorCode SurfaceTensionPredict(const Context &c, double sigma, double dt, std::vector<double> &us,
+                                     std::vector<double> &vs, SurfaceTensionWork &w);
 
 } // namespace dcflow::sph

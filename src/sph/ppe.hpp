@@ -13,10 +13,10 @@
 //   assembled  the matrix as a parallel MATAIJ whose columns include the ghost particles (global row numbers
 //              travel with the halo), solved by the ppe_ KSP: any -ppe_ksp_type / -ppe_pc_type (CG + hypre
 //              BoomerAMG by default, as for the LES).
-//   explicit   the paper's Farahani iteration, eq. 7: p_a <- (-m_a S_a + sum_b C_ab p_b) / sum_b C_ab, which
-//   is
-//              a Jacobi sweep (eq. 7's beta = 1), relaxed by omega, from the last step's pressure, until the
-//              relative residual drops below -sph_explicit_rtol or -sph_explicit_max_it sweeps are done.
+//   explicit   the paper's Farahani iteration, eq. 7: p_a <- (-m_a S_a + sum_b C_ab p_b) / sum_b C_ab,
+//              which is a Jacobi sweep (eq. 7's beta = 1), relaxed by omega, from the last step's pressure,
+//              until the relative residual drops below -sph_explicit_rtol or -sph_explicit_max_it sweeps are
+//              done.
 #pragma once
 #include "sph/particles.hpp"
 #include <petscksp.h>

@@ -1,10 +1,10 @@
 // ISPH: the three-step projection of Ghasemi et al. (2010) section 2-1 (after Cummins & Rudman 1999 and Shao
 // & Lo 2003). One step, as the skeleton below reads:
 //   0. Neighbours   rebuilt every -sph_search_every steps (paper: 50), or sooner when a particle has moved
-//   half
-//                   the skin since the last build: migrate (DMSwarm), halo (PetscSF), cell lists
+//                   half the skin since the last build: migrate (DMSwarm), halo (PetscSF), cell lists
 //   1. Predict      u~ = u + g dt                                                   (eq. 1, effect gravity)
 //                   u~ += dt T_f                                              (eqs. 2-3, effect viscosity)
+//                   u~ += dt sigma kappa n / rho_m                (CSF, effect surface_tension, at x^n)
 //                   x~ = x + u~ dt                                                                  (eq. 4)
 //   2. Continuity   rho~_a = rho0_a (1 + dt sum_b V_b (u~_a - u~_b) . grad_a W_ab)         (eq. 5, at x~)
 //                   free surface: div r_a = -sum_b V_b x_ab . grad_a W_ab < -sph_free_surface  ->  p_a = 0
@@ -65,8 +65,10 @@ private:
   // Set-up.
   const Scene *scene_ = nullptr;
   std::vector<std::string> effects_;
-  bool viscosity_ = false, gravity_ = false, free_surface_ = false, periodic_ = false;
-  PetscInt sgs_ = 0; // -sph_sgs: none, smagorinsky
+  bool viscosity_ = false, gravity_ = false, free_surface_ = false, periodic_ = false,
+       surface_tension_ = false;
+  SurfaceTensionWork st_; // effect surface_tension only (empty otherwise)
+  PetscInt sgs_ = 0;      // -sph_sgs: none, smagorinsky
   PetscReal sgs_cs_ = 0.12;
   // -sph_sgs smagorinsky: the eddy viscosity of the last step (owned and ghosts) and its largest value (the
   // viscous dt bound).
@@ -219,8 +221,9 @@ PetscErrorCode SphMethod::SetFromOptions() {
       PetscOptionsBool("-sph_pressure_level",
                        "In a closed box (no free surface) keep the mean fluid pressure at its start "
                        "value after every solve (the level is free there and drifts otherwise; default: "
-                       "on without gravity along y, off with it, where the mean follows the slumping "
-                       "column's hydrostatic pressure and the outer wall layers carry it)",
+                       "on in a periodic channel without gravity along y; off with gravity, where the mean "
+                       "follows the slumping column's hydrostatic pressure, and in a box walled on all "
+                       "sides, where the outer wall layers carry it)",
                        "", relevel_, &relevel_, &relevel_set_));
   PetscCall(
       PetscOptionsReal("-sph_wall_beta_max",
@@ -308,20 +311,26 @@ PetscErrorCode SphMethod::SetUp(const Scene &scene) {
   }
   DcCheckInput(scene.initial_flow == Scene::InitialFlow::None || !scene.Void(),
                "option -initial_flow: needs a fluid-filled box (-ambient_rho > 0)");
-  for (const char *e : {"gravity", "viscosity", "interface"})
+  for (const char *e : {"gravity", "viscosity", "interface", "surface_tension"})
     if (scene.effects.Has(e)) effects_.push_back(e);
   gravity_ = scene.effects.Has("gravity") && scene.gravity != 0;
   ctx_.gx = scene.effects.Has("gravity") ? scene.gravity_x : 0.0;
-  // Kept at 0 in a closed box without gravity along y: with the mean held at its start value there, the lock
-  // exchange (dummy walls, Colagrossi's gradient) blew up at t = 1.6 s (its mean p' falls as the column
-  // slumps).
-  if (!relevel_set_) relevel_ = gravity_ ? PETSC_FALSE : PETSC_TRUE;
+  // Held only in a periodic channel without gravity along y. With gravity the lock exchange (dummy walls,
+  // Colagrossi's gradient) blew up at t = 1.6 s with the mean held (its mean p' falls as the column slumps).
+  // In a box walled on all sides the outer wall layers hold the level, and holding the mean at 0 put the
+  // ambient of a static drop under -1.3 Pa: Colagrossi's p_a + p_b then pulls the fluid off walls that only
+  // push, and the first fluid row fell to -5 Pa within 4 steps (4 sigma / R below the rest).
+  if (!relevel_set_) relevel_ = !gravity_ && periodic_ ? PETSC_TRUE : PETSC_FALSE;
   viscosity_ = scene.effects.Has("viscosity");
   DcCheckInput(
       sgs_ == 0 || viscosity_,
       "option -sph_sgs %s: a sub-particle-scale model needs effect viscosity in -effects (-effects %s)",
       sgs_names[sgs_], scene.effects.Joined().c_str());
   free_surface_ = scene.Void() || scene.bc[Top] == Bc::Open;
+  surface_tension_ = scene.effects.Has("surface_tension");
+  DcCheckInput(!surface_tension_ || !scene.Void(),
+               "option -effects surface_tension: method sph takes the capillary force from the colour of two "
+               "fluids and needs an ambient fluid (-ambient_rho > 0)");
   // The lattice: as close to dx as divides the box.
   nx_ = std::max<PetscInt>(1, (PetscInt)std::lround(scene.lx / dx_));
   ny_ = std::max<PetscInt>(1, (PetscInt)std::lround(scene.ly / dx_));
@@ -545,6 +554,10 @@ PetscErrorCode SphMethod::StableDt(DtLimit *lim) {
   if (acc_max_ > 0) lim->Min(0.25 * std::sqrt(h_ / acc_max_), "force");
   body_max_ = g[1]; // the largest body force (the buoyancy under -sph_buoyancy reduced)
   if (g[1] > 0) lim->Min(0.25 * std::sqrt(h_ / g[1]), "gravity");
+  if (surface_tension_) { // Brackbill et al. (1992): a capillary wave must not cross h in a step
+    const double rho_m = 0.5 * (scene_->dense.rho + scene_->ambient.rho);
+    lim->Min(0.25 * std::sqrt(rho_m * h_ * h_ * h_ / (2 * M_PI * scene_->sigma)), "capillary");
+  }
   if (viscosity_) {
     const double nu = std::max(scene_->dense.nu, scene_->Void() ? 0.0 : scene_->ambient.nu) + nut_max_;
     if (nu > 0) lim->Min(0.125 * h_ * h_ / nu, "viscous");
@@ -616,6 +629,7 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
       } else
         PetscCall(ViscosityPredict(ctx_, dt, us_, vs_));
     }
+    if (surface_tension_) PetscCall(SurfaceTensionPredict(ctx_, scene_->sigma, dt, us_, vs_, st_));
     for (PetscInt a = 0; a < n; ++a) xs_[a] = P_.x[a] + dt * us_[a], ys_[a] = P_.y[a] + dt * vs_[a];
     double disp;
     PetscCall(MaxDisplacement(xs_, ys_, &disp));
@@ -859,7 +873,10 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
     // fluid pressure at its hydrostatic value at the start. With dummy walls the outer layers hold the level
     // from one step to the next, and it drifts with the net compression of each step (2e-3 Pa in a Poiseuille
     // channel after 1 s, where it is p / (rho dx) = 0.04 m/s^2 against the drive of 1e-4: the flow stalled).
-    auto levelled = [&](PetscInt a) { return sys_.dirichlet[a] == RowSolved || P_.kind[a] == FluidParticle; };
+    // The outer wall layers (given rows) move with the rest: the pressure gradient reads them this step.
+    auto levelled = [&](PetscInt a) {
+      return sys_.dirichlet[a] == RowSolved || sys_.dirichlet[a] == RowGiven || P_.kind[a] == FluidParticle;
+    };
     double loc[2] = {0, 0}, sum[2];
     for (PetscInt a = 0; a < n; ++a)
       if (P_.kind[a] == FluidParticle) loc[0] += pn_[a], loc[1] += 1;
@@ -1085,6 +1102,13 @@ PetscErrorCode SphMethod::WriteFields(PetscViewer h5, const char *group, bool ch
       {"x", P_.x.data()}, {"y", P_.y.data()},   {"u", P_.u.data()},  {"v", P_.v.data()},
       {"p", P_.p.data()}, {"phase", ph.data()}, {"kind", kd.data()}, {"id", id.data()}};
   if (!checkpoint) f.emplace_back("rho", rho.data()); // a checkpoint derives it from the phase
+  // Effect surface_tension: the curvature of the last step (0 away from the interface and before the first).
+  std::vector<double> kappa;
+  if (surface_tension_ && !checkpoint) {
+    kappa = st_.kappa;
+    kappa.resize(n, 0.0);
+    f.emplace_back("kappa", kappa.data());
+  }
   PetscCall(PetscViewerHDF5PushGroup(h5, group));
   for (auto &[name, data] : f) {
     Vec w;
@@ -1100,7 +1124,9 @@ PetscErrorCode SphMethod::WriteFields(PetscViewer h5, const char *group, bool ch
 PetscErrorCode SphMethod::WriteSnapshot(PetscViewer h5, const std::string &name, std::string *xdmf) {
   PetscFunctionBeginUser;
   PetscCall(WriteFields(h5, "/particles", false));
-  *xdmf = XdmfParticles(name, P_.Global(), {"u", "v", "p", "rho", "phase", "kind", "id"});
+  std::vector<std::string> fields = {"u", "v", "p", "rho", "phase", "kind", "id"};
+  if (surface_tension_) fields.push_back("kappa");
+  *xdmf = XdmfParticles(name, P_.Global(), fields);
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -1197,7 +1223,7 @@ void SphMethod::Describe(Json *j) const {
 } // namespace
 
 std::vector<std::string> SphProvidedEffects() {
-  return {"gravity", "viscosity", "interface"};
+  return {"gravity", "viscosity", "interface", "surface_tension"};
 }
 std::unique_ptr<Method> SphCreate() {
   return std::make_unique<SphMethod>();

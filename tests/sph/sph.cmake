@@ -118,6 +118,23 @@ dcflow_test(verification_sph_sgs_poiseuille "verification;mpi2" ${DCFLOW_PYTHON}
             -sph_sgs_cs 2 -gravity_x 0.4 -t_end 1 -output_every 0.5)
 cli_error(sph_sgs_cs_without_model 1 "option -sph_sgs_cs was not used" ${SPH_LOCK} -sph_sgs_cs 0.1)
 cli_error(sph_sgs_unknown 1 "Unknown option dynamic for -sph_sgs" ${SPH_LOCK} -sph_sgs dynamic)
+cli_error(sph_surface_tension_void 1 "option -effects surface_tension: method sph takes the capillary force"
+          ${SPH_DAM} -effects gravity,viscosity,interface,surface_tension -surface_tension_sigma 0.07)
+
+# --- surface tension: the CSF of multi-phase SPH (src/sph/surface_tension.cpp) ------------------------------------
+# Basilisk's static drop (scenes/static_droplet.opts: D = 0.8, sigma = 1, La = 12 000, equal densities) under
+# -method sph at dx = D / 32 (1 600 particles, 2 ranks, the capillary step: 1 712 steps to t = 1), against
+# Young-Laplace over the snapshots t in [0.1, 0.9]: the pressure jump within 2 % of sigma / R, the curvature
+# within 3 % of 1 / R (R the drop's area-equivalent radius), the drop round to within 1 spacing, and the spurious
+# currents below Ca = u_max mu / sigma = 2.5e-3. Measured 2026-12-13 on 1 rank: jump -1.2 to +0.9 % a snapshot,
+# curvature +0.8 to +1.5 %, roundness 0.17-0.45 dx, Ca 1.1e-3; with the raw colour and curvature (no
+# smoothing) Ca 5.5e-3; with the force's sign reversed the drop tears apart.
+dcflow_test(verification_sph_static_droplet "verification;mpi2" ${DCFLOW_PYTHON}
+            ${CMAKE_CURRENT_SOURCE_DIR}/sph/check_sph_droplet.py ${DCFLOW} "${MPIRUN_STR}"
+            ${CMAKE_CURRENT_BINARY_DIR}/sph_droplet -n 2 --sigma 1 --mu 0.0081649658 --dx 0.025 --from 0.1
+            --jump-tol 0.02 --kappa-tol 0.03 --round-max 1.0 --ca-max 2.5e-3 --
+            -options_file ${OPTS}/scenes/static_droplet.opts -options_file ${OPTS}/methods/sph.opts -sph_dx 0.025
+            -output_every 0.1)
 
 # --- parallel and restart --------------------------------------------------------------------------------------
 dcflow_test(mpi2_sph_ranks mpi2 ${DCTEST} ranks --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" --rtol 1e-6
@@ -128,6 +145,11 @@ dcflow_test(mpi2_sph_ranks mpi2 ${DCTEST} ranks --dcflow ${DCFLOW} --mpiexec "${
 dcflow_test(mpi2_sph_sgs_ranks mpi2 ${DCTEST} ranks --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" --rtol 1e-6
             --out ${CMAKE_CURRENT_BINARY_DIR}/sph_sgs_ranks -- ${SPH_DAM} -sph_dx 0.004 -t_end 0.04
             -sph_sgs smagorinsky)
+# The surface tension on 1 and 2 ranks (three neighbour sums, each over the ghost halo): the static drop's
+# kinetic-energy history to solver tolerance.
+dcflow_test(mpi2_sph_surface_tension_ranks mpi2 ${DCTEST} ranks --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}"
+            --rtol 1e-6 --out ${CMAKE_CURRENT_BINARY_DIR}/sph_st_ranks -- -options_file
+            ${OPTS}/scenes/static_droplet.opts -options_file ${OPTS}/methods/sph.opts -sph_dx 0.025 -t_end 0.05)
 # Periodic boundaries on 1 and 2 ranks (Re = 1 Poiseuille, 0.5 s: the particles cross the ends): the same
 # kinetic energy history to solver tolerance (measured 2e-9).
 dcflow_test(mpi2_sph_periodic_ranks mpi2 ${DCTEST} ranks --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" --rtol 1e-6
