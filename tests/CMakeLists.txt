@@ -70,6 +70,10 @@ endfunction()
 cli_error(negative_size 1 "-domain_lx: -1 must be > 0" ${LOCK} -domain_lx -1)
 cli_error(zero_cells 1 "-les_nx 0" ${LOCK} -les_nx 0)
 cli_error(region_outside 1 "-dense_region: box 0,0,3,0.2 lies outside the domain" ${LOCK} -dense_region 0,0,3,0.2)
+cli_error(ellipse_outside 1 "option -dense_ellipse: ellipse 0.8,0.8,0.9,0.2 lies outside the domain"
+          -options_file ${OPTS}/scenes/oscillating_drop.opts -dense_ellipse 0.8,0.8,0.9,0.2)
+cli_error(ellipse_count 1 "option -dense_ellipse: needs 4 numbers per ellipse cx,cy,rx,ry \\(got 3 numbers\\)"
+          -options_file ${OPTS}/scenes/oscillating_drop.opts -dense_ellipse 0.8,0.8,0.2)
 cli_error(region_swapped 1 "-dense_region: box 0.3,0,0.1,0.2 needs x0 < x1" ${LOCK} -dense_region 0.3,0,0.1,0.2)
 cli_error(unknown_effect 1 "-effects: unknown effect 'interfac'" ${LOCK} -effects gravity,viscosity,interfac)
 cli_error(effect_method_lacks 1 "method 'sph' does not provide effect 'diffusion'"

@@ -28,9 +28,9 @@ PetscErrorCode SceneFromOptions(Scene *s) {
                                 "-dense_nu",        "-ambient_rho", "-ambient_nu",   "-surface_tension_sigma",
                                 "-diffusion_kappa", "-t_end",       "-length_scale", "-gravity_x"};
   char name[256] = "custom", effects[1024] = "";
-  PetscReal region[64], circle[63];
-  PetscInt nregion = 64, ncircle = 63;
-  PetscBool set_circle = PETSC_FALSE;
+  PetscReal region[64], circle[63], ellipse[64];
+  PetscInt nregion = 64, ncircle = 63, nellipse = 64;
+  PetscBool set_circle = PETSC_FALSE, set_ellipse = PETSC_FALSE;
   PetscBool set_lx = PETSC_FALSE, set_ly = PETSC_FALSE, set_tend = PETSC_FALSE, set_region = PETSC_FALSE,
             set_H = PETSC_FALSE;
   PetscInt bc[4] = {0, 0, 0, 0}, flow = 0;
@@ -40,6 +40,7 @@ PetscErrorCode SceneFromOptions(Scene *s) {
   for (const char *o : reals) PetscCall(OptionCheckReal(o));
   PetscCall(OptionCheckRealArray("-dense_region"));
   PetscCall(OptionCheckRealArray("-dense_circle"));
+  PetscCall(OptionCheckRealArray("-dense_ellipse"));
 
   s->dense = {1000.0, 1e-6};
   s->ambient = {1000.0, 1e-6};
@@ -81,6 +82,10 @@ PetscErrorCode SceneFromOptions(Scene *s) {
                                   "", region, &nregion, &set_region));
   PetscCall(PetscOptionsRealArray("-dense_circle", "Disc(s) of dense fluid cx,cy,r[,cx,cy,r...] [m]", "",
                                   circle, &ncircle, &set_circle));
+  PetscCall(PetscOptionsRealArray("-dense_ellipse",
+                                  "Ellipse(s) of dense fluid cx,cy,rx,ry[,...], semi-axes rx along x and ry "
+                                  "along y [m] (an oscillating drop)",
+                                  "", ellipse, &nellipse, &set_ellipse));
   PetscCall(PetscOptionsReal("-surface_tension_sigma",
                              "Surface tension coefficient [N/m] (effect surface_tension)", "", s->sigma,
                              &s->sigma, NULL));
@@ -132,17 +137,19 @@ PetscErrorCode SceneFromOptions(Scene *s) {
   if (s->effects.Has("diffusion")) PetscCall(OptionRequirePositive("-diffusion_kappa", s->kappa));
 
   if (s->TwoPhase()) {
-    DcCheckInput(set_region || set_circle,
-                 "option -dense_region (or -dense_circle) is required with effect interface or diffusion");
+    DcCheckInput(
+        set_region || set_circle || set_ellipse,
+        "option -dense_region (or -dense_circle, -dense_ellipse) is required with effect interface or "
+        "diffusion");
     DcCheckInput(
         !s->effects.Has("gravity") || s->dense.rho > s->ambient.rho,
         "options -dense_rho %.6g and -ambient_rho %.6g: the dense fluid must be denser than the ambient",
         (double)s->dense.rho, (double)s->ambient.rho);
   } else {
-    DcCheckInput(
-        !set_region && !set_circle,
-        "option -dense_region/-dense_circle needs effect interface or diffusion in -effects (-effects %s)",
-        s->effects.Joined().c_str());
+    DcCheckInput(!set_region && !set_circle && !set_ellipse,
+                 "option -dense_region/-dense_circle/-dense_ellipse needs effect interface or diffusion in "
+                 "-effects (-effects %s)",
+                 s->effects.Joined().c_str());
     DcCheckInput(s->ambient.rho > 0,
                  "option -ambient_rho: a single-fluid scene needs a fluid (got 0 = void)");
   }
@@ -177,11 +184,26 @@ PetscErrorCode SceneFromOptions(Scene *s) {
     DcCheckInput(ncircle > 0 && ncircle % 3 == 0,
                  "option -dense_circle: needs 3 numbers per disc cx,cy,r (got %d numbers)", (int)ncircle);
     for (PetscInt k = 0; k < ncircle; k += 3) {
-      Circle c{circle[k], circle[k + 1], circle[k + 2]};
+      Circle c{circle[k], circle[k + 1], circle[k + 2], circle[k + 2]};
       DcCheckInput(c.r > 0, "option -dense_circle: radius %.6g must be > 0", (double)c.r);
       DcCheckInput(c.cx - c.r >= 0 && c.cy - c.r >= 0 && c.cx + c.r <= s->lx && c.cy + c.r <= s->ly,
                    "option -dense_circle: disc %.6g,%.6g,%.6g lies outside the domain [0,%.6g]x[0,%.6g]",
                    (double)c.cx, (double)c.cy, (double)c.r, (double)s->lx, (double)s->ly);
+      s->dense_circles.push_back(c);
+    }
+  }
+  if (set_ellipse) {
+    DcCheckInput(nellipse > 0 && nellipse % 4 == 0,
+                 "option -dense_ellipse: needs 4 numbers per ellipse cx,cy,rx,ry (got %d numbers)",
+                 (int)nellipse);
+    for (PetscInt k = 0; k < nellipse; k += 4) {
+      Circle c{ellipse[k], ellipse[k + 1], ellipse[k + 2], ellipse[k + 3]};
+      DcCheckInput(c.r > 0 && c.ry > 0, "option -dense_ellipse: semi-axes %.6g,%.6g must be > 0", (double)c.r,
+                   (double)c.ry);
+      DcCheckInput(
+          c.cx - c.r >= 0 && c.cy - c.ry >= 0 && c.cx + c.r <= s->lx && c.cy + c.ry <= s->ly,
+          "option -dense_ellipse: ellipse %.6g,%.6g,%.6g,%.6g lies outside the domain [0,%.6g]x[0,%.6g]",
+          (double)c.cx, (double)c.cy, (double)c.r, (double)c.ry, (double)s->lx, (double)s->ly);
       s->dense_circles.push_back(c);
     }
   }
@@ -191,7 +213,7 @@ PetscErrorCode SceneFromOptions(Scene *s) {
     PetscCall(OptionRequirePositive("-length_scale", H));
     s->H = H;
   } else if (!s->dense_circles.empty() && s->dense_regions.empty()) {
-    s->H = 2 * s->dense_circles[0].r;
+    s->H = s->dense_circles[0].r + s->dense_circles[0].ry;
   } else if (!s->dense_regions.empty()) {
     PetscReal y0 = s->ly, y1 = 0, x0 = s->lx, x1 = 0;
     for (const auto &b : s->dense_regions) {

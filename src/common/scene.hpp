@@ -24,9 +24,14 @@ struct Box {
   bool Contains(PetscReal x, PetscReal y) const { return x >= x0 && x <= x1 && y >= y0 && y <= y1; }
 };
 
+// A disc of radius r (-dense_circle), or an axis-aligned ellipse with semi-axes r along x and ry along y
+// (-dense_ellipse; ry = r for a disc).
 struct Circle {
-  PetscReal cx, cy, r;
-  bool Contains(PetscReal x, PetscReal y) const { return (x - cx) * (x - cx) + (y - cy) * (y - cy) <= r * r; }
+  PetscReal cx, cy, r, ry;
+  bool Contains(PetscReal x, PetscReal y) const {
+    const PetscReal u = (x - cx) / r, v = (y - cy) / ry;
+    return u * u + v * v <= 1;
+  }
 };
 
 struct Scene {
