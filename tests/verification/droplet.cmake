@@ -11,3 +11,14 @@ dcflow_test(verification_static_droplet "verification;mpi2" ${DCFLOW_PYTHON}
             --reference ${CMAKE_CURRENT_SOURCE_DIR}/data/static_droplet_basilisk_spurious.csv
             --case 32:7.8:10000 --case 64:1)
 set_tests_properties(verification_static_droplet PROPERTIES TIMEOUT 300)
+# The capillary dynamics: an elliptic drop (scenes/oscillating_drop.opts, R = 0.2, sigma = 1, 10 % deformation)
+# with the light outside fluid of Basilisk's src/test/oscillation.c (density ratio 1000), VOF-LES 64 x 64 (16 cells
+# a diameter), 2 ranks: the period of its n = 2 mode within 3 % of Lamb's (Hydrodynamics 1932, art. 275, 2D:
+# omega^2 = n (n^2 - 1) sigma / ((rho_in + rho_out) R^3), the formula of oscillation.c). Measured 2026-12-13:
+# +1.37 % (+1.13 % at 128 x 128), ~5 s. With equal densities the reference no longer holds at this La: the interface's
+# viscous vorticity layer lengthens the period by ~0.85 sqrt(nu / (omega R^2)) (bench/README.md).
+dcflow_test(verification_oscillating_drop_les "verification;mpi2" ${DCFLOW_PYTHON}
+            ${CMAKE_CURRENT_SOURCE_DIR}/verification/check_oscillating_drop.py ${DCFLOW} "${MPIRUN_STR}"
+            ${CMAKE_CURRENT_BINARY_DIR}/oscillating_drop_les -n 2 --period-tol 0.03 --
+            -options_file ${OPTS}/scenes/oscillating_drop.opts -les_nx 64 -les_ny 64 -ambient_rho 0.001 -t_end 0.5
+            -output_every 0.005)
