@@ -50,12 +50,11 @@ PetscErrorCode SpsEddyViscosity(const Context &c, double cs, const std::vector<d
                                 const std::vector<double> &v, std::vector<double> &nut);
 
 // Effect surface_tension: u~ += dt sigma kappa n / rho_m at the positions x^n (surface_tension.cpp), with n
-// the colour gradient and kappa the curvature, kept in w for the diagnostics (kappa of the owned particles,
+// the colour gradient and kappa the curvature, kept in w for the snapshots (kappa of the owned particles,
 // 0 without a normal).
 struct SurfaceTensionWork {
   // The smoothed colour, its gradient and unit normal (owned and ghosts), the curvature (owned first).
   std::vector<double> colour, nx, ny, ux, uy, kappa;
-  double kappa_max = 0; // the largest |kappa| of this rank's particles
 };
 PetscErrorCode SurfaceTensionPredict(const Context &c, double sigma, double dt, std::vector<double> &us,
                                      std::vector<double> &vs, SurfaceTensionWork &w);

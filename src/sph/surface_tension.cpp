@@ -122,7 +122,6 @@ PetscErrorCode SurfaceTensionPredict(const Context &c, double sigma, double dt, 
   const Scene &s = *c.scene;
   const double rho_m = 0.5 * (s.dense.rho + s.ambient.rho);
   std::vector<double> ks(n, 0.0);
-  double kmax = 0;
   for (PetscInt a = 0; a < n; ++a) {
     if (!has_normal(a)) continue;
     double sw = w0, sk = w0 * w.kappa[a];
@@ -131,11 +130,9 @@ PetscErrorCode SurfaceTensionPredict(const Context &c, double sigma, double dt, 
       sw += wk, sk += wk * w.kappa[b];
     });
     ks[a] = sk / sw;
-    kmax = std::max(kmax, std::fabs(ks[a]));
     us[a] += dt * sigma * ks[a] * w.nx[a] / rho_m, vs[a] += dt * sigma * ks[a] * w.ny[a] / rho_m;
   }
   std::copy(ks.begin(), ks.end(), w.kappa.begin());
-  w.kappa_max = kmax;
   PetscCall(PetscLogEventEnd(ev, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
