@@ -22,6 +22,7 @@
 #include "sph/ppe.hpp"
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <set>
 #include <unordered_map>
 
@@ -199,7 +200,9 @@ PetscErrorCode SphMethod::SetFromOptions() {
       "Gravity: stratified (the initial horizontal-mean stratification's hydrostatic "
       "pressure removed from the PPE, so a layered rest is exact; the default with an "
       "ambient fluid), reduced (the ambient's hydrostatic pressure removed), full (the "
-      "paper's: g on every particle; the default without an ambient, where the three agree)",
+      "paper's: g on every particle; the default without an ambient, where the three agree; "
+      "the only one that holds from a density ratio of 100 on, with -sph_shift 0: "
+      "methods/sph_large_ratio.opts)",
       "", buoyancy_names, 3, buoyancy_names[buoyancy_], &buoyancy_, &buoyancy_set_));
   PetscCall(PetscOptionsEList(
       "-sph_negative_pressure",
@@ -391,6 +394,23 @@ PetscErrorCode SphMethod::SetUp(const Scene &scene) {
   DcCheckInput(negp_ == 0 || grad_ != 0,
                "option -sph_negative_pressure clip: the difference gradient has no pull to clip; use "
                "-sph_pressure_gradient colagrossi or symmetric");
+  // Two phases far apart in density under gravity (measured on the seiche, bench/README): at the ratio 10 the
+  // defaults hold (+1.2 % of Lamb's period); at 100 and 1000 only g on every particle without shifting does
+  // (-0.2 % / -1.6 %), as the paper runs it: the stratified buoyancy gives a light particle among heavy ones
+  // (rho_ref / rho_a - 1) g, which the pair-mean pressure gradient cannot balance, and shifting feeds the
+  // interface's noise until the step collapses.
+  if (gravity_ && scene.TwoPhase() && !scene.Void() && scene.dense.rho >= 30 * scene.ambient.rho &&
+      (buoyancy_ != 1 || shift_ > 0)) {
+    char ratio[32], shift[32]; // PetscPrintf writes %g as "2."
+    std::snprintf(ratio, sizeof ratio, "%.4g", scene.dense.rho / scene.ambient.rho);
+    std::snprintf(shift, sizeof shift, "%g", (double)shift_);
+    PetscCall(
+        PetscPrintf(PETSC_COMM_WORLD,
+                    "dcflow: warning: density ratio %s under gravity with -sph_buoyancy %s -sph_shift %s: "
+                    "measured unstable from the ratio 100 on; add -options_file "
+                    "petsc_options/methods/sph_large_ratio.opts (-sph_buoyancy full -sph_shift 0)\n",
+                    ratio, buoyancy_names[buoyancy_], shift));
+  }
   ctx_.rho_ref = buoyancy_ == 0 && !scene.Void() ? scene.ambient.rho : 0.0;
   if (buoyancy_ == 2) {
     DcCheckInput(!scene.Void(), "option -sph_buoyancy stratified: needs an ambient fluid (-ambient_rho > 0)");
