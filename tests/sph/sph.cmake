@@ -247,6 +247,17 @@ dcflow_test(verification_seiche_sph_ratio1000 "verification;mpi2" ${DCFLOW_PYTHO
             ${CMAKE_CURRENT_BINARY_DIR}/seiche_sph1000 -n 2 --tol 0.05 -- -options_file ${OPTS}/scenes/internal_seiche.opts
             -options_file ${OPTS}/methods/sph.opts -options_file ${OPTS}/methods/sph_large_ratio.opts -sph_dx 0.01
             -dense_rho 1000 -ambient_rho 1 -output_every 0.025 -t_end 2)
+# The one-line warning at a density ratio >= 30 under gravity without methods/sph_large_ratio.opts, and none with it
+# (two steps each).
+set(SPH_AIR -options_file ${OPTS}/scenes/internal_seiche.opts -options_file ${OPTS}/methods/sph.opts -sph_dx 0.02
+    -dense_rho 1000 -ambient_rho 1 -t_end 3e-4)
+dcflow_test(cli_sph_large_ratio_warning cli ${MPIRUN} -n 1 ${DCFLOW} ${SPH_AIR}
+            -output_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_sph_large_ratio_warning)
+set_tests_properties(cli_sph_large_ratio_warning PROPERTIES PASS_REGULAR_EXPRESSION
+                     "warning: density ratio 1000 under gravity with -sph_buoyancy stratified -sph_shift 2:")
+dcflow_test(cli_sph_large_ratio_quiet cli ${MPIRUN} -n 1 ${DCFLOW} ${SPH_AIR} -options_file
+            ${OPTS}/methods/sph_large_ratio.opts -output_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_sph_large_ratio_quiet)
+set_tests_properties(cli_sph_large_ratio_quiet PROPERTIES FAIL_REGULAR_EXPRESSION "warning: density ratio")
 cli_error(sph_pair_density_unknown 1 "Unknown option harmonic for -sph_pair_density" ${SPH_LOCK} -sph_pair_density harmonic)
 # The oscillating drop (scenes/oscillating_drop.opts, R = 0.2, sigma = 1) at Basilisk's density ratio 1000 (outside
 # 0.001), dx = 0.02 (R/10), 2 ranks, two periods: the n = 2 period against Lamb's (1932, art. 275, 2D form; 0.2295
