@@ -400,7 +400,7 @@ PetscErrorCode SphMethod::SetUp(const Scene &scene) {
   // (rho_ref / rho_a - 1) g, which the pair-mean pressure gradient cannot balance, and shifting feeds the
   // interface's noise until the step collapses.
   const double rho_ratio = scene.Void() ? 1.0 : scene.dense.rho / scene.ambient.rho; // > 1 (scene check)
-  if (gravity_ && scene.TwoPhase() && !scene.Void() && rho_ratio >= 30 && (buoyancy_ != 1 || shift_ > 0)) {
+  if (gravity_ && scene.TwoPhase() && rho_ratio >= 30 && (buoyancy_ != 1 || shift_ > 0)) {
     char ratio[32], shift[32]; // PetscPrintf writes %g as "2."
     std::snprintf(ratio, sizeof ratio, "%.4g", rho_ratio);
     std::snprintf(shift, sizeof shift, "%g", (double)shift_);
