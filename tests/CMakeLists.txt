@@ -8,8 +8,8 @@ set(OPTS ${PROJECT_SOURCE_DIR}/petsc_options)
 set(RUN_ENV OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1)
 
 # A test that runs 2 ranks (label mpi2, or "-n 2" among its arguments) takes both of ctest -j2's slots: two such
-# tests side by side put four busy-polling MPI ranks on two cores, which slowed each ~3.6x (2026-12-14: the
-# ratio-1000 seiche took 489 s in CI against ~100 s alone).
+# tests side by side put four busy-polling MPI ranks on two cores (2026-12-14: the ratio-1000 seiche took 489 s
+# in CI to t = 1.6 s, against 121 s alone to t = 2 s).
 function(dcflow_test name labels)
   add_test(NAME ${name} COMMAND ${ARGN} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set(procs 1)
