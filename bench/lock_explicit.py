@@ -136,10 +136,11 @@ if not a.analyse_only:
                    if os.path.isfile(os.path.join(d, "checkpoint.h5"))), None)
         nxt = os.path.join(segdir, f"seg{len(segs):02d}")
         rc = launch(EXPLICIT + (["-restart", ck] if ck else []), nxt)
-        if rc == 143:
+        # mpiexec may return 1 for ranks stopped by SIGTERM; dcflow's own status (143) is in the summary
+        if rc == 143 or (rc and (summary(nxt) or {}).get("exit_status") == 143):
             sys.exit(f"bench: explicit run stopped with a checkpoint in {nxt}; run the same command to continue")
         if rc:
-            sys.exit(f"bench: explicit run failed with exit {rc} (see {nxt}.log)")
+            sys.exit(f"bench: explicit run failed with exit {rc} (see {work}/{os.path.basename(nxt)}.log)")
 
 
 def history(dirs):
