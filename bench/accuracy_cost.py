@@ -31,7 +31,7 @@ Writes bench/results/accuracy_cost[_TAG].{csv,md,png}: core-seconds, wall time a
 summed over the ranks) against the error, each method's Pareto front over all its settings.
 """
 import argparse, csv, json, os, shutil, subprocess, sys
-from benchlib import DCFLOW, ENV, MPIEXEC, interp, machine as machine_line, results_path, write_csv
+from benchlib import DCFLOW, ENV, MPIEXEC, interp, machine as machine_line, nose_error, results_path, write_csv
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -127,7 +127,6 @@ for v in variants:
         for dx in a.explicit_lock.split(","):
             lock_run("sph", SPH_VARIANTS[v][0], f"dx {dx}", f"lock_{v}_{dx}", SPH_VARIANTS[v][1] + ["-sph_dx", dx])
 for method, setting, g, s, ts, xs in lock:
-    e = [abs(interp(ts, xs, t) - x) / x for t, x in zip(fin[4], fin[5]) if t > 1.0 and interp(ts, xs, t) is not None]
     size = s.get("cells") or s["particles"]
     # A VOF-LES run on the reference's own grid differs from it by its solver or scheme only: listed, not
     # plotted as an error.
@@ -135,7 +134,7 @@ for method, setting, g, s, ts, xs in lock:
     rows.append({"case": "lock_exchange", "method": method, "setting": setting, "resolution": g, "cells": size,
                  "core_s": s["wall_s"] * a.ranks, "wall_s": s["wall_s"], "steps": s["steps"],
                  "memory_mb": s["memory_max_bytes"] / 2**20,
-                 "error": sum(e) / len(e) if (method, setting, g) != fin[:3] and e else float("nan"),
+                 "error": nose_error(ts, xs, fin[4], fin[5]) if (method, setting, g) != fin[:3] else float("nan"),
                  "on_reference_grid": int(same),
                  "error_of": f"nose history vs les {fin[2]}", "fr": s["nose_fr"] or float("nan"),
                  "fr_error": abs((s["nose_fr"] or float("nan")) - 0.45) / 0.45})

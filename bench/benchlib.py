@@ -30,6 +30,13 @@ def interp(ts, xs, t):
     return None
 
 
+def nose_error(ts, xs, ref_ts, ref_xs, t_from=1.0):
+    """The mean relative distance of a nose history (ts, xs) from a reference one at the reference's times after
+    t_from that the history covers (the lock exchange's error measure); nan when it covers none."""
+    e = [abs(interp(ts, xs, t) - x) / x for t, x in zip(ref_ts, ref_xs) if t > t_from and interp(ts, xs, t) is not None]
+    return sum(e) / len(e) if e else float("nan")
+
+
 def read_log_view(path):
     """-log_view's ascii_csv: {(stage, event): time in s of the slowest rank}."""
     import csv

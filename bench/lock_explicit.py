@@ -29,7 +29,7 @@ Writes bench/results/lock_explicit[_TAG].{csv,md,png}.
 """
 import argparse, csv, json, os, signal, subprocess, sys
 import numpy as np
-from benchlib import DCFLOW, ENV, MPIEXEC, machine as machine_line, results_path, write_csv
+from benchlib import DCFLOW, ENV, MPIEXEC, machine as machine_line, nose_error, results_path, write_csv
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -95,13 +95,8 @@ def check_seed(d, k):
     if s is None:
         sys.exit(f"bench: --seed {d}: no summary.json there")
     mine = dict(zip(EXPLICIT[::2], EXPLICIT[1::2]))
-    theirs = s["options"]
-    for key in set(mine) | set(theirs):
-        if key in PER_SEGMENT or key == "-options_file":
-            continue
-        if key not in theirs or key not in mine:
-            # options files: what they set shows in the summary's options (compared below where both have them)
-            continue
+    theirs = s["options"]  # what the options files set shows there too; compared where both name an option
+    for key in (set(mine) & set(theirs)) - PER_SEGMENT:
         if str(theirs[key]) != str(mine[key]):
             sys.exit(f"bench: --seed {d}: option {key} {theirs[key]} differs from this script's {mine[key]}")
     for key in ("-sph_ppe", "-dt", "-sph_dx", "-sph_explicit_max_it", "-sph_explicit_rtol"):
@@ -171,8 +166,6 @@ for name, dirs in runs.items():
     tt = t / t0
     m = tt >= 2
     fr = float(np.polyfit(tt[m], x[m] / H, 1)[0])
-    sel = (R[0] > 1.0) & (R[0] <= t[-1])
-    e = np.abs(np.interp(R[0][sel], t, x) - R[1][sel]) / R[1][sel]
     steps = int(s["steps"])
     ds, dw = np.diff(st), np.diff(w)
     rate = float(np.median(dw[ds > 0] / ds[ds > 0]))  # s per step over the diagnostic intervals
@@ -180,7 +173,7 @@ for name, dirs in runs.items():
     rows.append({"run": name, "segments": len(dirs), "t_over_t0_end": float(tt[-1]), "steps": steps,
                  "dt": "2e-5" if name == "explicit" else "adaptive", "wall_s": wall,
                  "ms_per_step_median": 1e3 * rate, "wall_s_from_rate": rate * steps,
-                 "nose_error_vs_les": float(e.mean()) if name != "les" else 0.0, "fr_nose": fr,
+                 "nose_error_vs_les": nose_error(list(t), list(x), R[0], R[1]) if name != "les" else 0.0, "fr_nose": fr,
                  "nose_at_t0_10": float(np.interp(10 * t0, t, x)) if t[-1] >= 10 * t0 else float("nan")})
     hist[name] = (tt, x / H)
 

@@ -240,8 +240,9 @@ dcflow_test(verification_seiche_sph_ratio10 "verification;mpi2" ${DCFLOW_PYTHON}
             -t_end 2)
 # The seiche of water under air (density ratio 1000, -ambient_rho 1), dx 1 cm, 2 ranks, with methods/sph_large_ratio.opts
 # (g on every particle, no shifting): measured -3.66 % from Lamb's period to t = 1.6 s, four crossings (CI,
-# 2026-12-14; -3.44 % to t = 2 s; 1 rank to 2.7 s: -1.63 %; the ratio 100 at dx 5 mm: -0.21 %). Fails (measured on 1 rank) with sph.opts alone (the step collapses at t = 0.41 s), with shifting kept
-# (collapse at 0.59 s), with the stratified buoyancy kept (no wave) and with -sph_pair_density paper (step 2).
+# 2026-12-14; -3.44 % to t = 2 s; 1 rank to 2.7 s: -1.63 %; the ratio 100 at dx 5 mm: -0.21 %). Fails (measured
+# on 1 rank) with sph.opts alone (the step collapses at t = 0.41 s), with shifting kept (collapse at 0.59 s), with
+# the stratified buoyancy kept (no wave) and with -sph_pair_density paper (step 2).
 dcflow_test(verification_seiche_sph_ratio1000 "verification;mpi2" ${DCFLOW_PYTHON}
             ${CMAKE_CURRENT_SOURCE_DIR}/verification/check_seiche.py ${DCFLOW} "${MPIRUN_STR}"
             ${CMAKE_CURRENT_BINARY_DIR}/seiche_sph1000 -n 2 --tol 0.05 -- -options_file ${OPTS}/scenes/internal_seiche.opts
