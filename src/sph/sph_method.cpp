@@ -59,6 +59,7 @@ private:
   PetscReal dx_ = 0.005, hfac_ = 1.3, cfl_ = 0.2, cfl_max_ = 1.0, growth_ = 1.2, skin_ = 1.0,
             fs_thresh_ = 1.5;
   PetscReal shift_ = 2.0, lapcorr_limit_ = 0.5;
+  PetscReal contrast_ = 1.0; // -sph_density_contrast
   PetscBool buoyancy_set_ = PETSC_FALSE, negp_set_ = PETSC_FALSE;
   PetscInt negp_ = 0;     // -sph_negative_pressure
   PetscInt pair_rho_ = 1; // -sph_pair_density
@@ -67,6 +68,7 @@ private:
             relevel_set_ = PETSC_FALSE;
   // Set-up.
   const Scene *scene_ = nullptr;
+  Scene contrasted_; // -sph_density_contrast K != 1: the scene with K times its density difference and g / K
   std::vector<std::string> effects_;
   bool viscosity_ = false, gravity_ = false, free_surface_ = false, periodic_ = false,
        surface_tension_ = false;
@@ -268,12 +270,19 @@ PetscErrorCode SphMethod::SetFromOptions() {
                         "(eddy viscosity (Cs dx)^2 |S| from the SPH velocity gradient, added to the Morris "
                         "term; Gotoh, Shibahara & Sakai 2001)",
                         "", sgs_names, 2, sgs_names[sgs_], &sgs_, NULL));
+  PetscCall(PetscOptionsReal(
+      "-sph_density_contrast",
+      "The paper's device for a small density difference (Ghasemi et al. 2010, section 5-1): the method runs "
+      "the dense fluid at K times the scene's density difference and g / K, so g' and t0 stay the scene's "
+      "(1: the scene's fluids; methods/sph_paper_variant.opts sets 7)",
+      "", contrast_, &contrast_, NULL));
   if (sgs_ == 1)
     PetscCall(PetscOptionsReal("-sph_sgs_cs",
                                "Smagorinsky constant of -sph_sgs smagorinsky (Dalrymple & Rogers 2006: 0.12)",
                                "", sgs_cs_, &sgs_cs_, NULL));
   PetscOptionsEnd();
   if (sgs_ == 1) PetscCall(OptionRequirePositive("-sph_sgs_cs", sgs_cs_));
+  PetscCall(OptionRequirePositive("-sph_density_contrast", contrast_));
   PetscCall(OptionRequirePositive("-sph_dx", dx_));
   DcCheckInput(hfac_ >= 1 && hfac_ <= 2, "option -sph_h_factor: %.6g must be in [1, 2]", (double)hfac_);
   PetscCall(OptionRequirePositive("-sph_cfl", cfl_));
@@ -315,9 +324,34 @@ double SphMethod::Hydrostatic(double x, double y) const {
   return s.gravity * sum;
 }
 
-PetscErrorCode SphMethod::SetUp(const Scene &scene) {
+PetscErrorCode SphMethod::SetUp(const Scene &scene_in) {
   PetscFunctionBeginUser;
-  scene_ = &scene;
+  scene_ = &scene_in;
+  if (contrast_ != 1) {
+    DcCheckInput(scene_in.TwoPhase() && !scene_in.Void() && scene_in.effects.Has("gravity") &&
+                     scene_in.gravity != 0,
+                 "option -sph_density_contrast %.6g: needs two fluids under gravity (effects interface and "
+                 "gravity, -ambient_rho > 0, -gravity != 0)",
+                 (double)contrast_);
+    // g' = g (rho_d - rho_a) / rho_a is unchanged, so are t0 and the reported scales; the viscosities stay
+    // kinematic (the dense fluid's dynamic one grows with its density).
+    contrasted_ = scene_in;
+    contrasted_.dense.rho = scene_in.ambient.rho + contrast_ * (scene_in.dense.rho - scene_in.ambient.rho);
+    contrasted_.gravity = scene_in.gravity / contrast_;
+    contrasted_.gravity_x = scene_in.gravity_x / contrast_;
+    scene_ = &contrasted_;
+    char line[256]; // PetscPrintf writes %g as "7."
+    std::snprintf(
+        line, sizeof line,
+        "dcflow: -sph_density_contrast %g: the ISPH runs %g / %g kg/m^3 at g = %.4g m/s^2 (g' %.4g m/s^2, "
+        "the scene's)\n",
+        (double)contrast_, (double)contrasted_.dense.rho, (double)contrasted_.ambient.rho,
+        (double)contrasted_.gravity,
+        (double)(contrasted_.gravity * (contrasted_.dense.rho - contrasted_.ambient.rho) /
+                 contrasted_.ambient.rho));
+    PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%s", line));
+  }
+  const Scene &scene = *scene_;
   for (int k = 0; k < 4; ++k)
     DcCheckInput(
         scene.bc[k] != Bc::Outflow,
@@ -1270,6 +1304,10 @@ void SphMethod::Describe(Json *j) const {
   j->Str("sph_negative_pressure", negp_names[negp_]);
   j->Str("sph_pair_density", pair_names[pair_rho_]);
   j->Str("sph_buoyancy", buoyancy_names[buoyancy_]).Num("sph_cfl", cfl_).Str("sph_sgs", sgs_names[sgs_]);
+  if (contrast_ != 1)
+    j->Num("sph_density_contrast", contrast_)
+        .Num("sph_dense_rho", scene_->dense.rho)
+        .Num("sph_gravity", scene_->gravity);
   if (sgs_ == 1) j->Num("sph_sgs_cs", sgs_cs_).Num("sph_sgs_nut_max", nut_max_);
   j->Num("sph_shift", shift_)
       .Int("sph_search_every", search_every_)

@@ -16,6 +16,11 @@ cli_error(sph_negative_pressure_ambient 1 "option -sph_negative_pressure clip: n
 cli_error(sph_negative_pressure_difference 1 "option -sph_negative_pressure clip: the difference gradient"
           ${SPH_DAM} -sph_pressure_gradient difference -sph_negative_pressure clip)
 cli_error(sph_spacing 1 "more than 5 % apart" ${SPH_LOCK} -sph_dx 0.09)
+cli_error(sph_contrast_negative 1 "option -sph_density_contrast: -1 must be > 0" ${SPH_LOCK}
+          -sph_density_contrast -1)
+cli_error(sph_contrast_one_fluid 1 "option -sph_density_contrast 7: needs two fluids under gravity"
+          -options_file ${OPTS}/scenes/hydrostatic_tank.opts -options_file ${OPTS}/methods/sph.opts
+          -sph_density_contrast 7)
 set(SPH_POIS -options_file ${OPTS}/scenes/poiseuille.opts -options_file ${OPTS}/methods/sph.opts -sph_dx 5e-5)
 cli_error(periodic_one_side 1 "options -bc_left periodic and -bc_right wall: periodic needs both sides periodic"
           ${SPH_POIS} -bc_right wall)
@@ -96,6 +101,15 @@ dcflow_test(validation_lock_exchange_sph "validation;mpi2;stability" ${DCTEST} r
             --expect front_fr=0.40,0.50 --expect diag.mass_dense.relchange=0,1e-12 --expect diag.nn_min.min=0.3,1
             --expect diag.nn_p01.min=0.4,1 --expect diag.nn_p99.max=1,1.3 --expect diag.nn_max.max=1,1.5 --
             ${SPH_LOCK} -sph_dx 0.01)
+# The paper's device for its small density difference (methods/sph_paper_variant.opts, -sph_density_contrast 7:
+# 7 times the difference under g / 7; Ghasemi et al. 2010 section 5-1) on the default ISPH: g' and the band are
+# unchanged, Fr measured 0.4615 in 767 steps (0.4631 without it); the dense mass is the enlarged density's,
+# 0.3 x 0.2 m^2 x (998 + 7 x 14) kg/m^3 = 65.76 kg/m (60.72 at the scene's 1012). With g kept instead of g / 7
+# the front ran sqrt(7) times as fast: Fr 1.217, and the test failed.
+dcflow_test(validation_lock_exchange_sph_contrast "validation;mpi2" ${DCTEST} run --dcflow ${DCFLOW}
+            --mpiexec "${MPIRUN_STR}" -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/lock_sph_contrast
+            --expect front_fr=0.40,0.50 --expect mass_dense=65.75,65.77 --
+            ${SPH_LOCK} -sph_dx 0.01 -options_file ${OPTS}/methods/sph_paper_variant.opts)
 # Dam break, void above, 5 000 particles (dx = 2 mm, as the paper's Fig. 2): surge front against Martin & Moyce
 # (1952). Measured here: 7.8 % mean relative error in Z on 2 ranks (the issue's target is 5 %: not met yet);
 # 8.47 % with the pull clipped (-sph_negative_pressure clip, the default with a void ambient since 2026-12-13).
