@@ -159,9 +159,9 @@ private:
 
 PetscErrorCode SphMethod::SetFromOptions() {
   PetscFunctionBeginUser;
-  for (const char *o :
-       {"-sph_dx", "-sph_h_factor", "-sph_wall_beta_max", "-sph_shift", "-sph_cfl", "-sph_cfl_max",
-        "-sph_dt_growth", "-sph_skin", "-sph_free_surface", "-sph_laplacian_correction_limit"})
+  for (const char *o : {"-sph_dx", "-sph_h_factor", "-sph_wall_beta_max", "-sph_shift", "-sph_cfl",
+                        "-sph_cfl_max", "-sph_dt_growth", "-sph_skin", "-sph_free_surface",
+                        "-sph_laplacian_correction_limit", "-sph_density_contrast"})
     PetscCall(OptionCheckReal(o));
   for (const char *o : {"-sph_search_every", "-sph_wall_layers"}) PetscCall(OptionCheckInt(o));
   PetscOptionsBegin(PETSC_COMM_WORLD, NULL, "ISPH method (-method sph; petsc_options/methods/sph*.opts)",
@@ -332,6 +332,17 @@ PetscErrorCode SphMethod::SetUp(const Scene &scene_in) {
                      scene_in.gravity != 0,
                  "option -sph_density_contrast %.6g: needs two fluids under gravity (effects interface and "
                  "gravity, -ambient_rho > 0, -gravity != 0)",
+                 (double)contrast_);
+    // Only where the flow depends on g' alone, i.e. a near-Boussinesq pair (not a dam break's water under
+    // air, which falls at g) and no periodic channel's drive along x, which is not buoyancy.
+    const double rel = contrast_ * (scene_in.dense.rho - scene_in.ambient.rho) / scene_in.ambient.rho;
+    DcCheckInput(
+        rel <= 0.5,
+        "option -sph_density_contrast %.6g: the device keeps g' for a near-Boussinesq pair; K (rho_d - "
+        "rho_a) / rho_a = %.4g must be <= 0.5",
+        (double)contrast_, rel);
+    DcCheckInput(!scene_in.PeriodicX() || scene_in.gravity_x == 0,
+                 "option -sph_density_contrast %.6g: a periodic channel's drive -gravity_x is not buoyancy",
                  (double)contrast_);
     // g' = g (rho_d - rho_a) / rho_a is unchanged, so are t0 and the reported scales; the viscosities stay
     // kinematic (the dense fluid's dynamic one grows with its density).
@@ -1231,6 +1242,7 @@ PetscErrorCode SphMethod::Checkpoint(PetscViewer h5) {
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_acc_max", PETSC_REAL, &acc_max_));
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_rebuilds", PETSC_INT, &rebuilds_));
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_wall_crossings", PETSC_INT, &crossings_));
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_density_contrast", PETSC_REAL, &contrast_));
   PetscCall(WriteFields(h5, "/sph", true));
   // The next step re-partitions, as the restarted run's first step does: both then continue identically.
   rebuild_next_ = true;
@@ -1252,6 +1264,17 @@ PetscErrorCode SphMethod::Restart(PetscViewer h5) {
   PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "sph_acc_max", PETSC_REAL, NULL, &acc_max_));
   PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "sph_rebuilds", PETSC_INT, NULL, &rebuilds_));
   PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "sph_wall_crossings", PETSC_INT, NULL, &crossings_));
+  // Checkpoints from before the attribute carry no contrast: not checked.
+  PetscBool has;
+  PetscCall(PetscViewerHDF5HasAttribute(h5, "/", "sph_density_contrast", &has));
+  if (has) {
+    double k;
+    PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "sph_density_contrast", PETSC_REAL, NULL, &k));
+    DcCheckInput(k == contrast_,
+                 "option -restart: the checkpoint ran -sph_density_contrast %.6g, this run %.6g (the fluids "
+                 "would change mid-run)",
+                 k, (double)contrast_);
+  }
   // Every rank reads the whole set and keeps what lies in its columns of cells (the file's order is the
   // writing run's; a migration alone reaches only neighbouring ranks).
   PetscCall(PetscViewerHDF5PushGroup(h5, "/sph"));

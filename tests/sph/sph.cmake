@@ -21,6 +21,9 @@ cli_error(sph_contrast_negative 1 "option -sph_density_contrast: -1 must be > 0"
 cli_error(sph_contrast_one_fluid 1 "option -sph_density_contrast 7: needs two fluids under gravity"
           -options_file ${OPTS}/scenes/hydrostatic_tank.opts -options_file ${OPTS}/methods/sph.opts
           -sph_density_contrast 7)
+cli_error(sph_contrast_dam_break 1 "K \\(rho_d - rho_a\\) / rho_a = 5826 must be <= 0.5"
+          -options_file ${OPTS}/scenes/dam_break.opts -options_file ${OPTS}/methods/sph.opts
+          -sph_density_contrast 7)
 set(SPH_POIS -options_file ${OPTS}/scenes/poiseuille.opts -options_file ${OPTS}/methods/sph.opts -sph_dx 5e-5)
 cli_error(periodic_one_side 1 "options -bc_left periodic and -bc_right wall: periodic needs both sides periodic"
           ${SPH_POIS} -bc_right wall)
@@ -46,6 +49,8 @@ dcflow_test(verification_sph_ppe "verification;mpi2" ${DCFLOW_PYTHON} ${CMAKE_CU
 # the sweeps stopped early, at 8.0e-5.
 string(REPLACE ";" " " SPH_LOCK_STR "${SPH_LOCK}")
 dcflow_test(verification_sph_ppe_moving "verification;mpi2" sh -c "${MPIRUN_STR} -n 2 ${DCFLOW} ${SPH_LOCK_STR} -sph_dx 0.01 -t_end 3 -output_dir sph_ppe_prep > /dev/null && ${DCFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sph/check_ppe.py ${DCFLOW} \"${MPIRUN_STR}\" ${CMAKE_CURRENT_BINARY_DIR}/sph_ppe_moving -n 2 --rtol 4e-5 --explicit-rtol 1e-6 -- ${SPH_LOCK_STR} -sph_dx 0.01 -t_end 10 -restart sph_ppe_prep/checkpoint.h5")
+# A checkpoint restarts only under the contrast it ran (the prep run to t = 0.1 s writes one).
+dcflow_test(cli_sph_contrast_restart cli ${DCTEST} error --match "the checkpoint ran -sph_density_contrast 7, this run 1" --out ${CMAKE_CURRENT_BINARY_DIR}/cli_sph_contrast_restart -- sh -c "${MPIRUN_STR} -n 1 ${DCFLOW} ${SPH_LOCK_STR} -sph_dx 0.02 -sph_density_contrast 7 -t_end 0.1 -output_dir cli_contrast_prep > /dev/null && ${MPIRUN_STR} -n 1 ${DCFLOW} ${SPH_LOCK_STR} -sph_dx 0.02 -max_steps 2 -restart cli_contrast_prep/checkpoint.h5 -output_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_sph_contrast_restart")
 # The pressure level of a hydrostatic tank (scenes/hydrostatic_tank.opts, dx = 5 mm): the time-mean bed pressure
 # over t in [0.2, 1] s against rho g (H - dx/2), in [0.95, 1.30]. Measured here 1.17 (the tank is not at rest
 # yet: issue 4); with the Colagrossi gradient halved 1.94, which no front-based test notices.
