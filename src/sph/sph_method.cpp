@@ -333,9 +333,15 @@ PetscErrorCode SphMethod::SetUp(const Scene &scene_in) {
                  "option -sph_density_contrast %.6g: needs two fluids under gravity (effects interface and "
                  "gravity, -ambient_rho > 0, -gravity != 0)",
                  (double)contrast_);
+    // g' = g (rho_d - rho_a) / rho_a is unchanged, so are t0 and the reported scales; the viscosities stay
+    // kinematic (the dense fluid's dynamic one grows with its density).
+    contrasted_ = scene_in;
+    contrasted_.dense.rho = scene_in.ambient.rho + contrast_ * (scene_in.dense.rho - scene_in.ambient.rho);
+    contrasted_.gravity = scene_in.gravity / contrast_;
+    contrasted_.gravity_x = scene_in.gravity_x / contrast_;
     // Only where the flow depends on g' alone, i.e. a near-Boussinesq pair (not a dam break's water under
     // air, which falls at g) and no periodic channel's drive along x, which is not buoyancy.
-    const double rel = contrast_ * (scene_in.dense.rho - scene_in.ambient.rho) / scene_in.ambient.rho;
+    const double rel = (contrasted_.dense.rho - contrasted_.ambient.rho) / contrasted_.ambient.rho;
     DcCheckInput(
         rel <= 0.5,
         "option -sph_density_contrast %.6g: the device keeps g' for a near-Boussinesq pair; K (rho_d - "
@@ -344,22 +350,13 @@ PetscErrorCode SphMethod::SetUp(const Scene &scene_in) {
     DcCheckInput(!scene_in.PeriodicX() || scene_in.gravity_x == 0,
                  "option -sph_density_contrast %.6g: a periodic channel's drive -gravity_x is not buoyancy",
                  (double)contrast_);
-    // g' = g (rho_d - rho_a) / rho_a is unchanged, so are t0 and the reported scales; the viscosities stay
-    // kinematic (the dense fluid's dynamic one grows with its density).
-    contrasted_ = scene_in;
-    contrasted_.dense.rho = scene_in.ambient.rho + contrast_ * (scene_in.dense.rho - scene_in.ambient.rho);
-    contrasted_.gravity = scene_in.gravity / contrast_;
-    contrasted_.gravity_x = scene_in.gravity_x / contrast_;
     scene_ = &contrasted_;
     char line[256]; // PetscPrintf writes %g as "7."
-    std::snprintf(
-        line, sizeof line,
-        "dcflow: -sph_density_contrast %g: the ISPH runs %g / %g kg/m^3 at g = %.4g m/s^2 (g' %.4g m/s^2, "
-        "the scene's)\n",
-        (double)contrast_, (double)contrasted_.dense.rho, (double)contrasted_.ambient.rho,
-        (double)contrasted_.gravity,
-        (double)(contrasted_.gravity * (contrasted_.dense.rho - contrasted_.ambient.rho) /
-                 contrasted_.ambient.rho));
+    std::snprintf(line, sizeof line,
+                  "dcflow: -sph_density_contrast %g: the ISPH runs %g / %g kg/m^3 at g = %.4g m/s^2 (g' %.4g "
+                  "m/s^2, the scene's)\n",
+                  (double)contrast_, (double)contrasted_.dense.rho, (double)contrasted_.ambient.rho,
+                  (double)contrasted_.gravity, (double)scene_in.gprime);
     PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%s", line));
   }
   const Scene &scene = *scene_;
