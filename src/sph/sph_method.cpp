@@ -101,7 +101,7 @@ private:
   std::vector<double> corr_, corr_det_;
   PpeSystem sys_;
   // Diagnostics of the last step.
-  PetscInt n_surface_ = 0, crossings_ = 0, missed_ = 0;
+  PetscInt n_surface_ = 0, crossings_ = 0, missed_ = 0, skin_exceeded_ = 0;
   // A fluid particle must never cross a wall: reflect particle a's new position back and stop its normal
   // motion. Returns the number of walls it had crossed (counted in wall_crossings).
   int WallGuard(PetscInt a) {
@@ -233,9 +233,11 @@ PetscErrorCode SphMethod::SetFromOptions() {
                             "Rebuild the neighbour lists at least every N steps (paper: 50); sooner when a "
                             "particle moved half the skin",
                             "", search_every_, &search_every_, NULL));
-  PetscCall(PetscOptionsReal("-sph_skin",
-                             "Neighbour-list skin beyond the kernel support, in particle spacings", "", skin_,
-                             &skin_, NULL));
+  PetscCall(PetscOptionsReal(
+      "-sph_skin",
+      "Neighbour-list skin beyond the kernel support, in particle spacings; the adaptive step "
+      "keeps every particle within half of it (-sph_cfl 0.4 needs 1.3 to be the bound)",
+      "", skin_, &skin_, NULL));
   PetscCall(
       PetscOptionsBool("-sph_check_neighbours",
                        "Check every step that the lists hold every pair inside the support (brute force)", "",
@@ -642,6 +644,11 @@ PetscErrorCode SphMethod::StableDt(DtLimit *lim) {
   // The speed of a gravity wave sqrt(g' H) bounds what the flow reaches within a step from rest.
   const double wave = gravity_ ? std::sqrt(std::fabs(scene_->gprime) * scene_->H) : 0.0;
   if (std::max(g[0], wave) > 0) lim->Min(cfl_ * h_ / std::max(g[0], wave), g[0] >= wave ? "cfl" : "wave");
+  // A step must not carry a particle past half the skin, or the lists built at its start can miss pairs (at
+  // Courant 0.4 with a skin of one spacing the fastest particle moved 0.52 spacings a step, and every step
+  // was predicted twice for nothing: the list rebuilt from the same positions could not cover it either).
+  if (skin_ > 0 && std::max(g[0], wave) > 0)
+    lim->Min(0.5 * skin_ * ex_ / (1.25 * std::max(g[0], wave)), "skin");
   if (acc_max_ > 0) lim->Min(0.25 * std::sqrt(h_ / acc_max_), "force");
   body_max_ = g[1]; // the largest body force (the buoyancy under -sph_buoyancy reduced)
   if (g[1] > 0) lim->Min(0.25 * std::sqrt(h_ / g[1]), "gravity");
@@ -724,8 +731,20 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
     for (PetscInt a = 0; a < n; ++a) xs_[a] = P_.x[a] + dt * us_[a], ys_[a] = P_.y[a] + dt * vs_[a];
     double disp;
     PetscCall(MaxDisplacement(xs_, ys_, &disp));
-    if (disp <= half_skin || attempt > 0) break;
-    PetscCall(Rebuild(&ok, &what)); // should not happen (the estimate above is generous): rebuild and redo
+    if (disp <= half_skin) break;
+    if (attempt > 0 || since_build_ == 0) {
+      // Lists built from this step's start cannot cover it (a fixed -dt, or an acceleration the step bound
+      // did not foresee): go on, warn once, count it.
+      if (skin_exceeded_++ == 0)
+        PetscCall(
+            PetscPrintf(P_.comm,
+                        "dcflow: warning: a step moved a particle %.3g spacings, more than half the "
+                        "neighbour skin (-sph_skin %.6g): pairs may be missed; raise -sph_skin or shorten "
+                        "the step (all such steps are counted in summary.json: sph_skin_exceeded)\n",
+                        disp / ex_, (double)skin_));
+      break;
+    }
+    PetscCall(Rebuild(&ok, &what)); // the estimate above missed an acceleration: rebuild and redo
     if (!ok) {
       res->ok = false, res->what = what;
       PetscFunctionReturn(PETSC_SUCCESS);
@@ -1332,7 +1351,8 @@ void SphMethod::Describe(Json *j) const {
   j->Num("sph_shift", shift_)
       .Int("sph_search_every", search_every_)
       .Num("sph_skin", skin_)
-      .Int("sph_rebuilds", rebuilds_);
+      .Int("sph_rebuilds", rebuilds_)
+      .Int("sph_skin_exceeded", skin_exceeded_);
   j->Int("sph_migrations", P_.migrations).Int("sph_wall_crossings", crossings_);
   j->Str("ambient_model", scene_ && scene_->Void() ? "void" : "particles");
 }

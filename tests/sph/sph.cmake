@@ -93,6 +93,14 @@ dcflow_test(verification_sph_neighbours "verification;mpi2" ${DCTEST} run --dcfl
             --mpiexec "${MPIRUN_STR}" -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/sph_nbr
             --expect diag.nbr_missed.max=0,0 --expect diag.nbr_rebuilds.last=2,1000 -- ${SPH_DAM} -sph_dx 0.004
             -t_end 0.1 -sph_check_neighbours)
+# At Courant 0.4 a step would carry the fastest particle 0.52 spacings, past half the skin of one spacing, which
+# a list built at the step's start cannot cover: the adaptive step is held to the skin instead (dt "(skin)"), so
+# no step outruns its lists (sph_skin_exceeded 0; measured 0 in 90 steps, every one held by the skin). Without
+# that bound: 22 of 70 steps exceeded it, and the test failed.
+dcflow_test(verification_sph_neighbours_skin "verification;mpi2" ${DCTEST} run --dcflow ${DCFLOW}
+            --mpiexec "${MPIRUN_STR}" -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/sph_nbr_skin
+            --expect diag.nbr_missed.max=0,0 --expect sph_skin_exceeded=0,0 -- ${SPH_DAM} -sph_dx 0.004
+            -t_end 0.1 -sph_check_neighbours -sph_cfl 0.4 -sph_cfl_max 0.6)
 
 # --- validation ------------------------------------------------------------------------------------------------
 # Lock exchange at the real saltwater ratio 1012/998, g = 9.81 (the paper had to enlarge the difference):
