@@ -24,13 +24,20 @@ methods/sph.opts (ISPH: assembled PPE, adaptive dt). The solver and scheme choic
   sph_paper     the paper's ISPH as written (methods/sph_paper.opts: that PPE and dt, g on every particle,
                 no shifting, a search every 50 steps)
 Both take 600 000 steps to the lock exchange's t = 12 s, so their lock runs are only --explicit-lock.
+The ISPH's own solver and step choices run on the default spacings (--sph-lock, --sph-dam):
+  sph_icc       the PPE with CG + block-Jacobi ICC (solvers/ppe_bjacobi_icc.opts): a cheap set-up, more
+                iterations
+  sph_cfl04     the adaptive step at Courant 0.4 (-sph_cfl 0.4 -sph_cfl_max 0.6 -sph_skin 1.5: the skin that
+                lets the Courant number, not the skin, bound the step)
+  sph_sgs       the Smagorinsky sub-particle-scale model (-sph_sgs smagorinsky)
+  sph_fast      the three together
 
 The LES variants run on --variant-les-lock / --variant-les-dam, the explicit ISPH on --explicit-lock /
 --explicit-dam. --reuse keeps finished runs in bench/work/accuracy (their wall time is from when they ran).
 Writes bench/results/accuracy_cost[_TAG].{csv,md,png}: core-seconds, wall time and peak memory (resident set
 summed over the ranks) against the error, each method's Pareto front over all its settings.
 """
-import argparse, csv, json, os, shutil, subprocess, sys
+import argparse, csv, json, os, shlex, shutil, subprocess, sys
 from benchlib import DCFLOW, ENV, MPIEXEC, interp, machine as machine_line, nose_error, results_path, write_csv
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -61,7 +68,16 @@ SPH_VARIANTS = {
                                                "2e-5"]),
     "sph_paper": ("paper ISPH (sph_paper.opts)", ["-options_file", f"{OPT}/methods/sph_paper.opts"]),
 }
-ALL = list(LES_VARIANTS) + list(SPH_VARIANTS)
+ICC = ["-options_file", f"{OPT}/solvers/ppe_bjacobi_icc.opts"]
+CFL04 = ["-sph_cfl", "0.4", "-sph_cfl_max", "0.6", "-sph_skin", "1.5"]
+SGS = ["-sph_sgs", "smagorinsky"]
+SPH_CHOICES = {  # on the default spacings, after methods/sph.opts
+    "sph_icc": ("PPE CG+ICC", ICC),
+    "sph_cfl04": ("Courant 0.4", CFL04),
+    "sph_sgs": ("SGS Smagorinsky", SGS),
+    "sph_fast": ("SGS + Courant 0.4 + ICC", SGS + CFL04 + ICC),
+}
+ALL = list(LES_VARIANTS) + list(SPH_VARIANTS) + list(SPH_CHOICES)
 variants = [] if a.variants == "none" else ALL if a.variants == "all" else a.variants.split(",")
 for v in variants:
     if v not in ALL:
@@ -123,6 +139,10 @@ for v in variants:
         for g in a.variant_les_lock.split(","):
             lock_run("les", LES_VARIANTS[v][0], g, f"lock_{v}_{g}",
                      ["-options_file", f"{OPT}/methods/les.opts"] + LES_VARIANTS[v][1] + les_grid(g))
+    elif v in SPH_CHOICES:
+        for dx in a.sph_lock.split(","):
+            lock_run("sph", SPH_CHOICES[v][0], f"dx {dx}", f"lock_{v}_{dx}",
+                     ["-options_file", f"{OPT}/methods/sph.opts"] + SPH_CHOICES[v][1] + ["-sph_dx", dx])
     elif a.explicit_lock:
         for dx in a.explicit_lock.split(","):
             lock_run("sph", SPH_VARIANTS[v][0], f"dx {dx}", f"lock_{v}_{dx}", SPH_VARIANTS[v][1] + ["-sph_dx", dx])
@@ -143,13 +163,16 @@ for method, setting, g, s, ts, xs in lock:
 # Dam break.
 ref = [l for l in open(os.path.join(root, "tests", "data", "martin_moyce_1952_n2_2_front.csv")) if not l.startswith("#")]
 ref = [(float(r["T"]), float(r["Z"])) for r in csv.DictReader(ref)]
-dams = [("les", "default", g, "", les_grid(g)) for g in a.les_dam.split(",")]
+dams = [("les", "default", g, "", les_grid(g)) for g in a.les_dam.split(",") if g]  # --les-dam "": none
 dams += [("sph", "default", f"dx {dx}", "", ["-options_file", f"{OPT}/methods/sph.opts", "-ambient_rho", "0", "-sph_dx", dx])
          for dx in a.sph_dam.split(",")]
 for v in variants:
     if v in LES_VARIANTS:
         dams += [("les", LES_VARIANTS[v][0], g, v + "_", LES_VARIANTS[v][1] + les_grid(g))
                  for g in a.variant_les_dam.split(",")]
+    elif v in SPH_CHOICES:
+        dams += [("sph", SPH_CHOICES[v][0], f"dx {dx}", v + "_", ["-options_file", f"{OPT}/methods/sph.opts"] +
+                  SPH_CHOICES[v][1] + ["-ambient_rho", "0", "-sph_dx", dx]) for dx in a.sph_dam.split(",")]
     elif a.explicit_dam:
         dams += [("sph", SPH_VARIANTS[v][0], f"dx {dx}", v + "_", SPH_VARIANTS[v][1] + ["-ambient_rho", "0", "-sph_dx", dx])
                  for dx in a.explicit_dam.split(",")]
@@ -175,7 +198,7 @@ for method, setting, g, tag, opts in dams:
 
 name = results_path("accuracy_cost", a.tag)
 write_csv(name + ".csv", rows, [f"machine: {machine}; {a.ranks} ranks",
-                                 f"command: bench/accuracy_cost.py {' '.join(sys.argv[1:])}"], digits=5)
+                                 f"command: bench/accuracy_cost.py {shlex.join(sys.argv[1:])}"], digits=5)
 NAMES = {"les": "VOF-LES", "sph": "ISPH"}
 
 
@@ -202,7 +225,7 @@ def err_text(r):
 
 
 with open(name + ".md", "w") as f:
-    f.write(f"Machine: {machine}; {a.ranks} ranks. Command: `bench/accuracy_cost.py {' '.join(sys.argv[1:])}`.\n\n"
+    f.write(f"Machine: {machine}; {a.ranks} ranks. Command: `bench/accuracy_cost.py {shlex.join(sys.argv[1:])}`.\n\n"
             "| case | method | setting | resolution | cells or particles | steps | core-s | peak memory MB | error "
             "| error of | Fr (nose) |\n|---|---|---|---|---|---|---|---|---|---|---|\n")
     for r in rows:
@@ -217,6 +240,8 @@ with open(name + ".md", "w") as f:
     for case in ("lock_exchange", "dam_break"):
         for method in ("les", "sph"):
             front = pareto(plotted(case, method))
+            if not front:
+                continue
             f.write(f"- {case.replace('_', ' ')}, {NAMES[method]}: " + "; ".join(
                 f"{r['setting']} {r['resolution']} ({100 * r['error']:.2f} % in {r['core_s']:.1f} core-s)"
                 for r in front) + "\n")

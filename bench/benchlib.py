@@ -3,7 +3,8 @@ command line, and linear interpolation of a time series."""
 import os, platform, shlex, sys, time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-DCFLOW = os.path.join(ROOT, "build", "dcflow")
+# Set DCFLOW to bench another binary (a copy, so that a rebuild during a long bench does not change it).
+DCFLOW = os.environ.get("DCFLOW", os.path.join(ROOT, "build", "dcflow"))
 # Set MPIEXEC to run the same scripts on a cluster (e.g. "srun" or "mpiexec --hostfile hosts").
 MPIEXEC = shlex.split(os.environ.get("MPIEXEC", "mpiexec -q --oversubscribe"))
 ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")

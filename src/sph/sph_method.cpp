@@ -452,7 +452,9 @@ PetscErrorCode SphMethod::SetUp(const Scene &scene_in) {
         PetscPrintf(PETSC_COMM_WORLD,
                     "dcflow: warning: density ratio %s under gravity with -sph_buoyancy %s -sph_shift %s: "
                     "measured unstable from the ratio 100 on; add -options_file "
-                    "petsc_options/methods/sph_large_ratio.opts (-sph_buoyancy full -sph_shift 0)\n",
+                    "petsc_options/methods/sph_large_ratio.opts (-sph_buoyancy full -sph_shift 0), or for "
+                    "water under air -ambient_rho 0, a free surface (a dam break through air particles "
+                    "collapses even so: bench/README)\n",
                     ratio, buoyancy_names[buoyancy_], shift));
   }
   ctx_.rho_ref = buoyancy_ == 0 && !scene.Void() ? scene.ambient.rho : 0.0;
@@ -735,13 +737,17 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
     if (attempt > 0 || since_build_ == 0) {
       // Lists built from this step's start cannot cover it (a fixed -dt, or an acceleration the step bound
       // did not foresee): go on, warn once, count it.
-      if (skin_exceeded_++ == 0)
+      if (skin_exceeded_++ == 0) {
+        char moved[32], skin[32]; // PetscPrintf writes %g as "2."
+        std::snprintf(moved, sizeof moved, "%.3g", disp / ex_);
+        std::snprintf(skin, sizeof skin, "%g", (double)skin_);
         PetscCall(
             PetscPrintf(P_.comm,
-                        "dcflow: warning: a step moved a particle %.3g spacings, more than half the "
-                        "neighbour skin (-sph_skin %.6g): pairs may be missed; raise -sph_skin or shorten "
+                        "dcflow: warning: a step moved a particle %s spacings, more than half the "
+                        "neighbour skin (-sph_skin %s): pairs may be missed; raise -sph_skin or shorten "
                         "the step (all such steps are counted in summary.json: sph_skin_exceeded)\n",
-                        disp / ex_, (double)skin_));
+                        moved, skin));
+      }
       break;
     }
     PetscCall(Rebuild(&ok, &what)); // the estimate above missed an acceleration: rebuild and redo

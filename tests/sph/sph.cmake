@@ -101,6 +101,11 @@ dcflow_test(verification_sph_neighbours_skin "verification;mpi2" ${DCTEST} run -
             --mpiexec "${MPIRUN_STR}" -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/sph_nbr_skin
             --expect diag.nbr_missed.max=0,0 --expect sph_skin_exceeded=0,0 -- ${SPH_DAM} -sph_dx 0.004
             -t_end 0.1 -sph_check_neighbours -sph_cfl 0.4 -sph_cfl_max 0.6)
+# A fixed -dt the skin cannot cover (1.5e-3 s at dx 4 mm: the surge moves 0.5 spacings a step from t = 0.07 s) is
+# counted and warned about once, not hidden (measured 55 of 100 steps to t = 0.15 s).
+dcflow_test(cli_sph_skin_exceeded cli ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 1
+            --out ${CMAKE_CURRENT_BINARY_DIR}/sph_skin_fixed --expect sph_skin_exceeded=1,100 -- ${SPH_DAM}
+            -sph_dx 0.004 -t_end 0.15 -dt 1.5e-3 -sph_cfl_max 5)
 
 # --- validation ------------------------------------------------------------------------------------------------
 # Lock exchange at the real saltwater ratio 1012/998, g = 9.81 (the paper had to enlarge the difference):
