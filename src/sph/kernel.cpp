@@ -8,40 +8,6 @@ Kernel::Kernel(KernelType type, double h) : type_(type), h_(h) {
   sigma_ = type == KernelType::CubicSpline ? 10.0 / (7.0 * M_PI * h * h) : 7.0 / (4.0 * M_PI * h * h);
 }
 
-double Kernel::W(double r) const {
-  const double q = r / h_;
-  if (q >= 2) return 0;
-  if (type_ == KernelType::CubicSpline) {
-    if (q < 1) return sigma_ * (1 - 1.5 * q * q + 0.75 * q * q * q);
-    const double a = 2 - q;
-    return sigma_ * 0.25 * a * a * a;
-  }
-  const double a = 1 - 0.5 * q;
-  return sigma_ * a * a * a * a * (2 * q + 1);
-}
-
-double Kernel::DWdr(double r) const {
-  const double q = r / h_;
-  if (q >= 2) return 0;
-  if (type_ == KernelType::CubicSpline) {
-    if (q < 1) return sigma_ / h_ * (-3 * q + 2.25 * q * q);
-    const double a = 2 - q;
-    return -sigma_ / h_ * 0.75 * a * a;
-  }
-  const double a = 1 - 0.5 * q;
-  return -sigma_ / h_ * 5 * q * a * a * a;
-}
-
-void Kernel::Grad(double xab, double yab, double *gx, double *gy) const {
-  const double r = std::sqrt(xab * xab + yab * yab);
-  if (r <= 0 || r >= 2 * h_) {
-    *gx = *gy = 0;
-    return;
-  }
-  const double f = DWdr(r) / r;
-  *gx = f * xab, *gy = f * yab;
-}
-
 Eigen::Matrix2d GradientCorrection(const Kernel &k, double xa, double ya, const double *xb, const double *yb,
                                    const double *Vb, int n) {
   Eigen::Matrix2d m = Eigen::Matrix2d::Zero();

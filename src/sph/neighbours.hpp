@@ -1,6 +1,6 @@
-// Neighbour lists by cell lists (the core of the SPH search): particles binned into square cells of the
-// search radius, each particle's neighbours searched in its own and the 8 adjacent cells. Lists are kept in
-// CSR form and may be built with a skin (radius = support + skin) and reused for several steps
+// Neighbour lists by cell lists (the core of the SPH search): particles binned into square cells of half the
+// search radius, each particle's neighbours searched in its own and the 24 cells up to two away. Lists are
+// kept in CSR form and may be built with a skin (radius = support + skin) and reused for several steps
 // (-sph_search_every): a pair closer than the support is then still listed as long as no particle moved more
 // than skin/2 since the build.
 #pragma once

@@ -694,7 +694,8 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
   // 0. Neighbours: rebuild when due, or when the step could carry a particle past half the skin.
   {
     double umax = 0, gumax, disp;
-    for (PetscInt a = 0; a < P_.n_own; ++a) umax = std::max(umax, std::hypot(P_.u[a], P_.v[a]));
+    for (PetscInt a = 0; a < P_.n_own; ++a)
+      umax = std::max(umax, std::sqrt(P_.u[a] * P_.u[a] + P_.v[a] * P_.v[a]));
     PetscCallMPI(MPI_Allreduce(&umax, &gumax, 1, MPI_DOUBLE, MPI_MAX, P_.comm));
     PetscCall(MaxDisplacement(P_.x, P_.y, &disp));
     const double reach = disp + 1.25 * dt * (gumax + (body_max_ + acc_max_) * dt);
@@ -1053,7 +1054,7 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
     xn_[a] = P_.x[a] + 0.5 * dt * (P_.u[a] + un_[a]);
     yn_[a] = P_.y[a] + 0.5 * dt * (P_.v[a] + vn_[a]);
     cross += WallGuard(a);
-    umax = std::max(umax, std::hypot(un_[a], vn_[a]));
+    umax = std::max(umax, std::sqrt(un_[a] * un_[a] + vn_[a] * vn_[a]));
     amax = std::max(amax, std::hypot(un_[a] - P_.u[a], vn_[a] - P_.v[a]) / dt);
   }
   // Particle shifting (Xu, Stansby & Laurence 2009; Lind et al. 2012, Fickian form): x += -D grad C with
@@ -1071,7 +1072,8 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
         if (pairF_[k] == 0) continue;
         const int b = nl_.index[k];
         near_surface |= sys_.dirichlet[b] == RowSurface && P_.kind[b] == FluidParticle;
-        const double r = std::hypot(xs_[a] - xs_[b], ys_[a] - ys_[b]), q = K.W(r) / w0;
+        const double dxab = xs_[a] - xs_[b], dyab = ys_[a] - ys_[b];
+        const double r = std::sqrt(dxab * dxab + dyab * dyab), q = K.W(r) / w0; // not hypot: 4 % of a step
         const double f = V * (1 + 0.2 * q * q * q * q);
         cx += f * pairGx_[k], cy += f * pairGy_[k];
       }
