@@ -103,16 +103,18 @@ PetscErrorCode Ppe::Assemble(const Particles &P, const PpeSystem &s) {
   PetscCall(MatSeqAIJSetPreallocation(A_, 0, dnz.data()));
   PetscCall(MatMPIAIJSetPreallocation(A_, 0, dnz.data(), 0, onz.data()));
   PetscCall(MatSetOption(A_, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
+  std::vector<std::pair<PetscInt, PetscScalar>> entries;
   std::vector<PetscInt> cols;
   std::vector<PetscScalar> vals;
   for (PetscInt a = 0; a < n; ++a) {
     const PetscInt row = P.row[a];
-    cols.assign(1, row);
-    vals.assign(1, s.diag[a]);
-    for (PetscInt k = s.offset[a]; k < s.offset[a + 1]; ++k) {
-      cols.push_back(P.row[s.col[k]]);
-      vals.push_back(-s.coef[k]);
-    }
+    entries.assign(1, {row, s.diag[a]});
+    for (PetscInt k = s.offset[a]; k < s.offset[a + 1]; ++k)
+      entries.emplace_back(P.row[s.col[k]], -s.coef[k]);
+    // Columns in order: an unsorted row is inserted with a shift per entry.
+    std::sort(entries.begin(), entries.end(), [](const auto &l, const auto &r) { return l.first < r.first; });
+    cols.resize(entries.size()), vals.resize(entries.size());
+    for (size_t k = 0; k < entries.size(); ++k) cols[k] = entries[k].first, vals[k] = entries[k].second;
     PetscCall(MatSetValues(A_, 1, &row, (PetscInt)cols.size(), cols.data(), vals.data(), INSERT_VALUES));
   }
   PetscCall(MatAssemblyBegin(A_, MAT_FINAL_ASSEMBLY));
