@@ -95,6 +95,7 @@ private:
   double dt_prev_ = 0;
   // Work (owned, then ghosts).
   std::vector<double> us_, vs_, xs_, ys_, rhot_, pn_, un_, vn_, xn_, yn_, pairF_, pairGx_, pairGy_;
+  std::vector<int> act_off_, act_k_; // per owned particle, its list entries inside the support at x~
   // The kernel-gradient correction of each owned particle at x~ (Bonet & Lok 1999): the inverse of the moment
   // matrix sum_b V grad W_ab (x_b - x_a) (4 per particle; the identity where det <= 0.1) and that det. Shared
   // by the difference gradient and the Laplacian correction.
@@ -766,6 +767,9 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
   PetscCall(PetscLogEventBegin(ev_cont_, 0, 0, 0, 0));
   const size_t npairs = nl_.index.size();
   pairF_.resize(npairs), pairGx_.resize(npairs), pairGy_.resize(npairs);
+  // The pairs inside the support at x~ (pairF_ != 0), in list order: the later sums of this step walk these
+  // only, not the skin's (at a skin of one spacing half the list; the same sums to the bit).
+  act_off_.assign(n + 1, 0), act_k_.clear();
   std::vector<double> src(n);
   sys_.dirichlet.assign(N, RowSolved);
   double rho_err = 0;
@@ -799,6 +803,7 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
       double gx = 0, gy = 0;
       if (r2 < support * support) K.Grad(xab, yab, &gx, &gy);
       pairGx_[k] = gx, pairGy_[k] = gy, pairF_[k] = (xab * gx + yab * gy) / (r2 + ctx_.eta2);
+      if (pairF_[k] != 0) act_k_.push_back(k);
       // Under -sph_wall_pressure neumann the walls enter through the Neumann condition of step 3 instead.
       if (wallp_ == 1 || P_.kind[b] == FluidParticle)
         div += V * ((us_[a] - us_[b]) * gx + (vs_[a] - vs_[b]) * gy);
@@ -806,6 +811,7 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
       divr -= V * (xab * gx + yab * gy);
       images(xs_[b], ys_[b]);
     }
+    act_off_[a + 1] = (int)act_k_.size();
     rhot_[a] = ctx_.rho0[a] * (1 + dt * div);
     src[a] = -div / dt; // (rho0 - rho~) / (rho0 dt^2)
     rho_err = std::max(rho_err, std::fabs(dt * div));
@@ -818,7 +824,8 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
   for (PetscInt a = 0; a < n; ++a) {
     if (P_.kind[a] == FluidParticle) continue;
     bool fluid = false, interior = false;
-    for (int k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k) {
+    for (int j = act_off_[a]; j < act_off_[a + 1]; ++j) { // the pairs inside the support
+      const int k = act_k_[j];
       const int b = nl_.index[k];
       if (pairF_[k] == 0 || P_.kind[b] != FluidParticle) continue;
       fluid = true, interior |= sys_.dirichlet[b] == RowSolved;
@@ -864,7 +871,8 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
     corr_.assign(4 * n, 0.0), corr_det_.assign(n, 0.0);
     for (PetscInt a = 0; a < n; ++a) {
       double m[4] = {0, 0, 0, 0}, *L = &corr_[4 * a];
-      for (int k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k) {
+      for (int j = act_off_[a]; j < act_off_[a + 1]; ++j) { // the pairs inside the support
+        const int k = act_k_[j];
         if (pairF_[k] == 0) continue;
         const int b = nl_.index[k];
         const double dxb = xs_[b] - xs_[a], dyb = ys_[b] - ys_[a];
@@ -917,7 +925,8 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
                   M[1] * (Lc[2] * pairGx_[k] + Lc[3] * pairGy_[k]));
     };
     if (lapcorr_) {
-      for (int k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k) {
+      for (int j = act_off_[a]; j < act_off_[a + 1]; ++j) { // the pairs inside the support
+        const int k = act_k_[j];
         const int b = nl_.index[k];
         bool mirror;
         const double C = pairC(k, b, &mirror);
@@ -933,7 +942,8 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
       // -sph_laplacian_correction_limit (or turn negative) is left as eq. 7's (unlimited, a dam break at dx =
       // 4 mm blew up at t = 0.1 s).
       double dsum = 0, csum = 0;
-      for (int k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k) {
+      for (int j = act_off_[a]; j < act_off_[a + 1]; ++j) { // the pairs inside the support
+        const int k = act_k_[j];
         bool mirror;
         const double C = pairC(k, nl_.index[k], &mirror);
         if (C == 0) continue;
@@ -943,7 +953,8 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
       }
       if (dsum > lapcorr_limit_ * csum) M[0] = M[1] = 0;
     }
-    for (int k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k) {
+    for (int j = act_off_[a]; j < act_off_[a + 1]; ++j) { // the pairs inside the support
+      const int k = act_k_[j];
       const int b = nl_.index[k];
       bool mirror;
       double C = pairC(k, b, &mirror);
@@ -1024,7 +1035,8 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
     const double *L = grad_ == 0 && correct_ ? &corr_[4 * a] : identity;
     double ax = 0, ay = 0;
     const double pa = negp_ == 1 ? std::max(pn_[a], 0.0) : pn_[a]; // -sph_negative_pressure
-    for (int k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k) {
+    for (int j = act_off_[a]; j < act_off_[a + 1]; ++j) {          // the pairs inside the support
+      const int k = act_k_[j];
       if (pairF_[k] == 0) continue;
       const int b = nl_.index[k];
       const double gxk = L[0] * pairGx_[k] + L[1] * pairGy_[k], gyk = L[2] * pairGx_[k] + L[3] * pairGy_[k];
@@ -1068,7 +1080,8 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
       if (P_.kind[a] != FluidParticle || sys_.dirichlet[a]) continue;
       double cx = 0, cy = 0;
       bool near_surface = false;
-      for (int k = nl_.offset[a]; k < nl_.offset[a + 1]; ++k) {
+      for (int j = act_off_[a]; j < act_off_[a + 1]; ++j) { // the pairs inside the support
+        const int k = act_k_[j];
         if (pairF_[k] == 0) continue;
         const int b = nl_.index[k];
         near_surface |= sys_.dirichlet[b] == RowSurface && P_.kind[b] == FluidParticle;
