@@ -646,12 +646,12 @@ PetscErrorCode SphMethod::StableDt(DtLimit *lim) {
   PetscCallMPI(MPI_Allreduce(loc, g, 2, MPI_DOUBLE, MPI_MAX, P_.comm));
   // The speed of a gravity wave sqrt(g' H) bounds what the flow reaches within a step from rest.
   const double wave = gravity_ ? std::sqrt(std::fabs(scene_->gprime) * scene_->H) : 0.0;
-  if (std::max(g[0], wave) > 0) lim->Min(cfl_ * h_ / std::max(g[0], wave), g[0] >= wave ? "cfl" : "wave");
+  const double speed = std::max(g[0], wave);
+  if (speed > 0) lim->Min(cfl_ * h_ / speed, g[0] >= wave ? "cfl" : "wave");
   // A step must not carry a particle past half the skin, or the lists built at its start can miss pairs (at
   // Courant 0.4 with a skin of one spacing the fastest particle moved 0.52 spacings a step, and every step
   // was predicted twice for nothing: the list rebuilt from the same positions could not cover it either).
-  if (skin_ > 0 && std::max(g[0], wave) > 0)
-    lim->Min(0.5 * skin_ * ex_ / (1.25 * std::max(g[0], wave)), "skin");
+  if (skin_ > 0 && speed > 0) lim->Min(0.5 * skin_ * ex_ / (1.25 * speed), "skin");
   if (acc_max_ > 0) lim->Min(0.25 * std::sqrt(h_ / acc_max_), "force");
   body_max_ = g[1]; // the largest body force (the buoyancy under -sph_buoyancy reduced)
   if (g[1] > 0) lim->Min(0.25 * std::sqrt(h_ / g[1]), "gravity");
@@ -825,9 +825,8 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
     if (P_.kind[a] == FluidParticle) continue;
     bool fluid = false, interior = false;
     for (int j = act_off_[a]; j < act_off_[a + 1]; ++j) { // the pairs inside the support
-      const int k = act_k_[j];
-      const int b = nl_.index[k];
-      if (pairF_[k] == 0 || P_.kind[b] != FluidParticle) continue;
+      const int k = act_k_[j], b = nl_.index[k];
+      if (P_.kind[b] != FluidParticle) continue;
       fluid = true, interior |= sys_.dirichlet[b] == RowSolved;
     }
     sys_.dirichlet[a] = !fluid || wallp_ == 0
@@ -872,9 +871,7 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
     for (PetscInt a = 0; a < n; ++a) {
       double m[4] = {0, 0, 0, 0}, *L = &corr_[4 * a];
       for (int j = act_off_[a]; j < act_off_[a + 1]; ++j) { // the pairs inside the support
-        const int k = act_k_[j];
-        if (pairF_[k] == 0) continue;
-        const int b = nl_.index[k];
+        const int k = act_k_[j], b = nl_.index[k];
         const double dxb = xs_[b] - xs_[a], dyb = ys_[b] - ys_[a];
         m[0] += V * pairGx_[k] * dxb, m[1] += V * pairGx_[k] * dyb;
         m[2] += V * pairGy_[k] * dxb, m[3] += V * pairGy_[k] * dyb;
@@ -905,10 +902,10 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
     // unchanged to the bit), which keeps the matrix symmetric with the pair density between two phases.
     const double sa = pair_rho_ ? rho_row_ / ctx_.rho0[a] : 1.0;
     double D = 0, rhs = -ctx_.mass[a] * src[a] * sa;
-    // The pair coefficient of the Laplacian (0: not in the sum); a Neumann wall neighbour is a's mirror.
+    // The pair coefficient of the Laplacian (0: not in the sum) for a pair inside the support (the act_ lists
+    // hold only those, pairF_ != 0); a Neumann wall neighbour is a's mirror.
     auto pairC = [&](int k, int b, bool *mirror) {
       *mirror = wallp_ == 0 && P_.kind[b] != FluidParticle;
-      if (pairF_[k] == 0) return 0.0;
       if (*mirror) return -2 * V * V * pairF_[k] * sa;
       if (sys_.dirichlet[b] == RowOutside) return 0.0;
       if (pair_rho_ && ctx_.rho0[a] != ctx_.rho0[b]) return -2 * V * V * rho_row_ / PairRho(a, b) * pairF_[k];
@@ -1036,9 +1033,7 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
     double ax = 0, ay = 0;
     const double pa = negp_ == 1 ? std::max(pn_[a], 0.0) : pn_[a]; // -sph_negative_pressure
     for (int j = act_off_[a]; j < act_off_[a + 1]; ++j) {          // the pairs inside the support
-      const int k = act_k_[j];
-      if (pairF_[k] == 0) continue;
-      const int b = nl_.index[k];
+      const int k = act_k_[j], b = nl_.index[k];
       const double gxk = L[0] * pairGx_[k] + L[1] * pairGy_[k], gyk = L[2] * pairGx_[k] + L[3] * pairGy_[k];
       const bool mirror = wallp_ == 0 && P_.kind[b] != FluidParticle;
       double pb = mirror ? pn_[a] + WallJump(a, b, dt) : pn_[b];
@@ -1081,9 +1076,7 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
       double cx = 0, cy = 0;
       bool near_surface = false;
       for (int j = act_off_[a]; j < act_off_[a + 1]; ++j) { // the pairs inside the support
-        const int k = act_k_[j];
-        if (pairF_[k] == 0) continue;
-        const int b = nl_.index[k];
+        const int k = act_k_[j], b = nl_.index[k];
         near_surface |= sys_.dirichlet[b] == RowSurface && P_.kind[b] == FluidParticle;
         const double dxab = xs_[a] - xs_[b], dyab = ys_[a] - ys_[b];
         const double r = std::sqrt(dxab * dxab + dyab * dyab), q = K.W(r) / w0; // not hypot: 4 % of a step
