@@ -18,7 +18,7 @@
       Runs and checks summary.json keys (dotted for nested) and diagnostics columns (diag.COL.max / .min /
       .last / .relchange) against bounds.
 """
-import argparse, csv, json, os, re, shlex, shutil, subprocess, sys
+import argparse, csv, json, math, os, re, shlex, shutil, subprocess, sys
 import xml.etree.ElementTree as ET
 
 
@@ -237,6 +237,16 @@ def cmd_restart(a):
     d1, d2 = read_diag(full), read_diag(half)
     if d1["step"] != d2["step"]:
         fail("diagnostics rows of the restarted run differ from the unbroken one")
+    # The run's counters in summary.json: the restarted run reports the whole run's, as the unbroken one does.
+    s1 = json.load(open(os.path.join(full, "summary.json")))
+    s2 = json.load(open(os.path.join(half, "summary.json")))
+    for k in a.same:
+        lo, hi = (float(v) for v in a.same_range.split(",")) if a.same_range else (-math.inf, math.inf)
+        print(f"summary {k}: unbroken {s1.get(k)}, restarted {s2.get(k)}")
+        if k not in s1 or s1[k] != s2.get(k):
+            fail(f"summary.json {k}: the restarted run's {s2.get(k)} differs from the unbroken run's {s1.get(k)}")
+        if not lo <= float(s1[k]) <= hi:
+            fail(f"summary.json {k} = {s1[k]} outside [{lo}, {hi}]: the case does not exercise it")
     ok()
 
 
@@ -333,6 +343,8 @@ def main():
         r.add_argument("--signal", choices=["TERM", "INT"], default="TERM")
         r.add_argument("--present", action="append", default=[])
         r.add_argument("--n2", type=int, default=0, help="rank count of the restarted run")
+        r.add_argument("--same", action="append", default=[], help="restart: a summary.json key that must match")
+        r.add_argument("--same-range", default="", help="restart: lo,hi that each --same value must lie in")
         r.add_argument("opts", nargs="*")
     x = sub.add_parser("xdmf")
     x.add_argument("dir")

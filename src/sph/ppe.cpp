@@ -149,12 +149,15 @@ PetscErrorCode Ppe::Solve(const Particles &P, const PpeSystem &s, std::vector<do
     PetscCall(SolveExplicit(P, s, p, its, residual));
     if (*residual > rtol) {
       capped_residual = std::max(capped_residual, *residual);
-      if (capped++ == 0)
+      ++capped;
+      if (!capped_warned) {
+        capped_warned = true;
         PetscCall(PetscPrintf(P.comm,
                               "dcflow: warning: the explicit PPE stopped at -sph_explicit_max_it %d with "
                               "||r||/||b|| %.3g above -sph_explicit_rtol %.3g (all such steps are counted in "
                               "summary.json: sph_explicit_capped_steps)\n",
                               (int)max_it, *residual, rtol));
+      }
     }
     if (!std::isfinite(*residual)) {
       *ok = false;

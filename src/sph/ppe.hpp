@@ -68,6 +68,7 @@ public:
   // largest relative residual left (reported in summary.json).
   PetscInt capped = 0;
   double capped_residual = 0;
+  bool capped_warned = false; // once per run, a restarted one too (the counts carry over in the checkpoint)
 
 private:
   KSP ksp_ = nullptr;

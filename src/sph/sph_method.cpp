@@ -103,6 +103,7 @@ private:
   PpeSystem sys_;
   // Diagnostics of the last step.
   PetscInt n_surface_ = 0, crossings_ = 0, missed_ = 0, skin_exceeded_ = 0;
+  bool skin_warned_ = false; // the warning once per run, a restarted one too
   // A fluid particle must never cross a wall: reflect particle a's new position back and stop its normal
   // motion. Returns the number of walls it had crossed (counted in wall_crossings).
   int WallGuard(PetscInt a) {
@@ -739,7 +740,9 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
     if (attempt > 0 || since_build_ == 0) {
       // Lists built from this step's start cannot cover it (a fixed -dt, or an acceleration the step bound
       // did not foresee): go on, warn once, count it.
-      if (skin_exceeded_++ == 0) {
+      ++skin_exceeded_;
+      if (!skin_warned_) {
+        skin_warned_ = true;
         char moved[32], skin[32]; // PetscPrintf writes %g as "2."
         std::snprintf(moved, sizeof moved, "%.3g", disp / ex_);
         std::snprintf(skin, sizeof skin, "%g", (double)skin_);
@@ -1273,6 +1276,12 @@ PetscErrorCode SphMethod::Checkpoint(PetscViewer h5) {
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_rebuilds", PETSC_INT, &rebuilds_));
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_wall_crossings", PETSC_INT, &crossings_));
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_density_contrast", PETSC_REAL, &contrast_));
+  // The run's counters (summary.json), so that a restarted run reports the whole run's.
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_skin_exceeded", PETSC_INT, &skin_exceeded_));
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_nbr_missed", PETSC_INT, &missed_));
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_explicit_capped_steps", PETSC_INT, &ppe_.capped));
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_explicit_worst_residual", PETSC_REAL,
+                                          &ppe_.capped_residual));
   PetscCall(WriteFields(h5, "/sph", true));
   // The next step re-partitions, as the restarted run's first step does: both then continue identically.
   rebuild_next_ = true;
@@ -1304,6 +1313,16 @@ PetscErrorCode SphMethod::Restart(PetscViewer h5) {
                  "option -restart: the checkpoint ran -sph_density_contrast %.6g, this run %.6g (the fluids "
                  "would change mid-run)",
                  k, (double)contrast_);
+  }
+  // The counters; checkpoints from before them carry none (the restarted run then counts from 0).
+  PetscCall(PetscViewerHDF5HasAttribute(h5, "/", "sph_skin_exceeded", &has));
+  if (has) {
+    PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "sph_skin_exceeded", PETSC_INT, NULL, &skin_exceeded_));
+    PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "sph_nbr_missed", PETSC_INT, NULL, &missed_));
+    PetscCall(
+        PetscViewerHDF5ReadAttribute(h5, "/", "sph_explicit_capped_steps", PETSC_INT, NULL, &ppe_.capped));
+    PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "sph_explicit_worst_residual", PETSC_REAL, NULL,
+                                           &ppe_.capped_residual));
   }
   // Every rank reads the whole set and keeps what lies in its columns of cells (the file's order is the
   // writing run's; a migration alone reaches only neighbouring ranks).
