@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <csignal>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -135,6 +136,7 @@ private:
   PetscMPIInt rank_ = 0, size_ = 1;
   PetscInt step_ = 0, ppe_its_ = 0, snap_index_ = 0, retries_ = 0;
   PetscReal t_ = 0, dt_ = 0, cfl_ = 0, wall_offset_ = 0;
+  PetscReal ckpt_t_ = -1; // the time of the last checkpoint.h5 this run wrote (or restarted in place from)
   double wall0_ = 0;
   std::string dt_by_ = "-";
   bool warned_dt_ = false;
@@ -153,10 +155,10 @@ private:
   PetscErrorCode OpenCsv(bool restarted);
   PetscErrorCode Row();
   PetscErrorCode Snapshot();
-  PetscErrorCode CheckpointWrite();
+  PetscErrorCode CheckpointWrite(const char *name = "checkpoint.h5");
   PetscErrorCode Summary(int status, const std::string &message);
   PetscErrorCode Monitor(bool force);
-  PetscErrorCode Fail(int code, const std::string &what, int *exit_code);
+  PetscErrorCode Fail(int code, const std::string &what, int *exit_code, bool state_good = true);
   PetscErrorCode Stop(int code, const std::string &msg, int *exit_code);
 };
 
@@ -253,12 +255,13 @@ PetscErrorCode Run::Snapshot() {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode Run::CheckpointWrite() {
+PetscErrorCode Run::CheckpointWrite(const char *name) {
   PetscViewer h5;
   PetscReal wall = Wall();
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(ev_ckpt_, 0, 0, 0, 0));
-  std::string file = Path("checkpoint.h5"), tmp = file + ".tmp";
+  std::string file = Path(name), tmp = file + ".tmp";
+  if (std::string(name) == "checkpoint.h5") ckpt_t_ = t_;
   PetscCall(OpenHdf5(comm_, tmp, FILE_MODE_WRITE, &h5));
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "time", PETSC_REAL, &t_));
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "step", PETSC_INT, &step_));
@@ -291,6 +294,9 @@ PetscErrorCode Run::RestartFrom() {
   PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "snapshots", PETSC_INT, NULL, &snap_index_));
   PetscCall(method_->Restart(h5));
   PetscCall(PetscViewerDestroy(&h5));
+  // Restarted in place (the usual use): that checkpoint is this run's last good one until it writes another.
+  std::error_code ec;
+  if (std::filesystem::equivalent(opt_.restart, Path("checkpoint.h5"), ec)) ckpt_t_ = t_;
   DcCheckInput(t_ < scene_.t_end,
                "option -restart: the checkpoint is at t = %.6g s, not before -t_end %.6g s", (double)t_,
                (double)scene_.t_end);
@@ -373,12 +379,31 @@ PetscErrorCode Run::Monitor(bool force) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode Run::Fail(int code, const std::string &what, int *exit_code) {
+PetscErrorCode Run::Fail(int code, const std::string &what, int *exit_code, bool state_good) {
   PetscFunctionBeginUser;
+  char msg[1024];
+  if (!state_good) {
+    // A collapsed step: the steps before it were committed while they grew without bound (a particle at
+    // 2e7 m/s when the ISPH's step fell below -dt_min), so the state is not a good one. Written apart for a
+    // look; checkpoint.h5 keeps the last good state, if the run wrote one.
+    PetscCall(CheckpointWrite("collapsed.h5"));
+    char last[512];
+    if (ckpt_t_ >= 0)
+      PetscCall(PetscSNPrintf(last, sizeof last, "the last checkpoint, t = %.6g s, is %s", (double)ckpt_t_,
+                              Path("checkpoint.h5").c_str()));
+    else
+      PetscCall(PetscSNPrintf(last, sizeof last, "no checkpoint before it (-checkpoint_every keeps one)"));
+    PetscCall(
+        PetscSNPrintf(msg, sizeof msg,
+                      "%s at step %lld, t = %.6g s (all ranks); the state that collapsed it (to look at, "
+                      "not to trust) written to %s; %s",
+                      what.c_str(), (long long)step_ + 1, (double)t_, Path("collapsed.h5").c_str(), last));
+    PetscCall(Stop(code, msg, exit_code));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
   // The method's state is the last good one (Step is transactional): write it.
   PetscCall(CheckpointWrite());
   PetscCall(Snapshot());
-  char msg[1024];
   PetscCall(PetscSNPrintf(msg, sizeof msg,
                           "%s at step %lld, t = %.6g s (all ranks); last good state written to %s",
                           what.c_str(), (long long)step_ + 1, (double)t_, Path("checkpoint.h5").c_str()));
@@ -523,7 +548,8 @@ PetscErrorCode Run::Main(int *exit_code) {
                               "time step collapsed: dt = %.3e s < -dt_min %.3e s (limited by %s); "
                               "try a finer -dt_min or check the initial state",
                               (double)dt, (double)opt_.dt_min, lim.by.c_str()));
-      PetscCall(Fail(EXIT_NUMERICS, what, exit_code));
+      PetscCall(
+          Fail(EXIT_NUMERICS, what, exit_code, steps_this_run == 0)); // at the start: the good initial state
       PetscFunctionReturn(PETSC_SUCCESS);
     }
     StepResult res;

@@ -8,6 +8,13 @@ cli_error(sph_outflow 1 "option -bc_right outflow: method sph provides wall, sli
 cli_error(sph_negative_dx 1 "option -sph_dx: -1 must be > 0" ${SPH_LOCK} -sph_dx -1)
 cli_error(sph_unknown_ppe 1 "Unknown option foo for -sph_ppe" ${SPH_LOCK} -sph_ppe foo)
 cli_error(sph_omega 1 "option -sph_explicit_omega: 3 must be in \\(0, 2\\)" ${SPH_LOCK} -sph_explicit_omega 3)
+# A step that collapses after committed steps writes their state apart (collapsed.h5) and points to the last
+# checkpoint, which it keeps (the dam break with a -dt_min its Courant bound falls below at t = 0.17 s; checkpoints
+# every 0.02 s). Before, the collapsed state overwrote checkpoint.h5 as "the last good state": in the dam break
+# through air a particle at 2e7 m/s.
+dcflow_test(cli_sph_dt_collapse cli ${DCTEST} error --code 2 --match "time step collapsed: .* the state that collapsed it \\(to look at, not to trust\\) written to [^ ]*/collapsed.h5. the last checkpoint, t = 0[.]1[0-9]* s, is [^ ]*/checkpoint.h5$"
+            --out ${CMAKE_CURRENT_BINARY_DIR}/cli_sph_dt_collapse -- ${MPIRUN} -n 1 ${DCFLOW} ${SPH_DAM} -sph_dx 0.004
+            -dt_min 5e-4 -checkpoint_every 0.02 -output_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_sph_dt_collapse)
 cli_error(sph_ksp_unused 2 "option -ppe_ksp_type was not used" ${SPH_LOCK} -sph_ppe explicit -ppe_ksp_type cg)
 cli_error(sph_lapcorr_limit 1 "option -sph_laplacian_correction_limit: 2 must be in \\[0, 1\\]" ${SPH_LOCK}
           -sph_laplacian_correction_limit 2)
