@@ -148,14 +148,14 @@ dcflow_test(validation_dam_break_sph "validation;mpi2" ${DCFLOW_PYTHON}
 dcflow_test(validation_dam_break_sph_sgs "validation;mpi2" ${DCFLOW_PYTHON}
             ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_dam_break.py ${DCFLOW} "${MPIRUN_STR}"
             ${CMAKE_CURRENT_BINARY_DIR}/dam_sph_sgs -n 2 --max-error 0.06 -- ${SPH_DAM} -sph_dx 0.003 -sph_sgs smagorinsky)
-# The cheapest ISPH of the DFSPH comparison (bench/README.md: the dam break at 20 000 particles 1.86x DFSPH's CPU
-# time on one core): Courant 0.4 with the skin it needs, the SGS model, CG + ICC stopped at 1e-4
-# (solvers/ppe_icc_rtol4.opts), at the paper's ~5 000 particles (dx 2 mm), t = 0.25 s: 5.55 % (5.58 % at rtol 1e-8;
-# 2026-12-14), ~7 s. Fails without the SGS model (7.90 %).
+# The cheapest ISPH of the DFSPH comparison (bench/README.md: the dam break at 20 000 particles 1.45-1.86x DFSPH's
+# CPU time on one core): Courant 0.4 with the least skin it needs (1.3), the SGS model, CG + ICC stopped at 1e-4
+# (solvers/ppe_icc_rtol4.opts), at the paper's ~5 000 particles (dx 2 mm), t = 0.25 s: 5.57 % (skin 1.5: 5.55 %,
+# and 5.58 % at rtol 1e-8; 2026-12-14), ~7 s, no step past half the skin. Fails without the SGS model (7.68 %).
 dcflow_test(validation_dam_break_sph_fast "validation;mpi2" ${DCFLOW_PYTHON}
             ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_dam_break.py ${DCFLOW} "${MPIRUN_STR}"
             ${CMAKE_CURRENT_BINARY_DIR}/dam_sph_fast -n 2 --max-error 0.06 -- ${SPH_DAM} -sph_dx 0.002 -sph_sgs smagorinsky
-            -sph_cfl 0.4 -sph_cfl_max 0.6 -sph_skin 1.5 -options_file ${OPTS}/solvers/ppe_icc_rtol4.opts)
+            -sph_cfl 0.4 -sph_cfl_max 0.6 -sph_skin 1.3 -options_file ${OPTS}/solvers/ppe_icc_rtol4.opts)
 # The model's term against the steady plane Poiseuille flow of the mixing-length viscosity nu + (Cs dx)^2 |u'| it
 # gives a simple shear (Cs = 2, F = 0.4 m/s^2: nu_t up to 0.96 nu; the laminar profile is 71 % faster): measured
 # 0.56 % (bound 2 %); with |S| = sqrt(S:S) instead of sqrt(2 S:S) it fails at 9.3 %.
