@@ -31,6 +31,8 @@ The ISPH's own solver and step choices run on the default spacings (--sph-lock, 
                 lets the Courant number, not the skin, bound the step)
   sph_sgs       the Smagorinsky sub-particle-scale model (-sph_sgs smagorinsky)
   sph_fast      the three together
+  sph_fastest   the DFSPH comparison's setting: the SGS model, Courant 0.4 with the least skin it needs (1.3), CG +
+                ICC stopped at 1e-4 (solvers/ppe_icc_rtol4.opts)
 
 The LES variants run on --variant-les-lock / --variant-les-dam, the explicit ISPH on --explicit-lock /
 --explicit-dam. --reuse keeps finished runs in bench/work/accuracy (their wall time is from when they ran).
@@ -69,6 +71,7 @@ SPH_VARIANTS = {
     "sph_paper": ("paper ISPH (sph_paper.opts)", ["-options_file", f"{OPT}/methods/sph_paper.opts"]),
 }
 ICC = ["-options_file", f"{OPT}/solvers/ppe_bjacobi_icc.opts"]
+ICC4 = ["-options_file", f"{OPT}/solvers/ppe_icc_rtol4.opts"]
 CFL04 = ["-sph_cfl", "0.4", "-sph_cfl_max", "0.6", "-sph_skin", "1.5"]
 SGS = ["-sph_sgs", "smagorinsky"]
 SPH_CHOICES = {  # on the default spacings, after methods/sph.opts
@@ -76,6 +79,7 @@ SPH_CHOICES = {  # on the default spacings, after methods/sph.opts
     "sph_cfl04": ("Courant 0.4", CFL04),
     "sph_sgs": ("SGS Smagorinsky", SGS),
     "sph_fast": ("SGS + Courant 0.4 + ICC", SGS + CFL04 + ICC),
+    "sph_fastest": ("SGS + Courant 0.4, skin 1.3 + ICC at 1e-4", SGS + CFL04[:-1] + ["1.3"] + ICC4),
 }
 ALL = list(LES_VARIANTS) + list(SPH_VARIANTS) + list(SPH_CHOICES)
 variants = [] if a.variants == "none" else ALL if a.variants == "all" else a.variants.split(",")

@@ -473,6 +473,10 @@ PetscErrorCode Run::Main(int *exit_code) {
 
   PetscCall(MakeDir(comm_, opt_.output_dir));
   PetscCall(OpenCsv(restarted));
+  if (!rank_) { // a collapsed state of an earlier run in this folder is not this run's
+    std::error_code ec;
+    std::filesystem::remove(Path("collapsed.h5"), ec);
+  }
   PetscCall(PetscLogStagePop());
 
   std::signal(SIGINT, OnSignal);
