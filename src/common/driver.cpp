@@ -550,7 +550,7 @@ PetscErrorCode Run::Main(int *exit_code) {
       char what[256];
       PetscCall(PetscSNPrintf(what, sizeof what,
                               "time step collapsed: dt = %.3e s < -dt_min %.3e s (limited by %s); "
-                              "try a finer -dt_min or check the initial state",
+                              "try a smaller Courant number, a finer -dt_min, or check the initial state",
                               (double)dt, (double)opt_.dt_min, lim.by.c_str()));
       PetscCall(
           Fail(EXIT_NUMERICS, what, exit_code, steps_this_run == 0)); // at the start: the good initial state
