@@ -41,13 +41,23 @@ PetscErrorCode GravityPredict(const Context &c, double dt, std::vector<double> &
 // eq. 2-3: u~ += dt sum_b m_b (mu_a + mu_b) u~_ab / (rho_a rho_b (r^2 + eta^2)) x_ab . grad_a W_ab at the
 // positions x^n, with the velocities us, vs (owned and ghosts) as they come from eq. 1.
 // nut (owned and ghosts; -sph_sgs smagorinsky) adds rho0 nu_t to each particle's mu.
+// The pairs of the owned fluid particles inside the support at x^n, in list order, with their kernel
+// gradients and r^2: the SGS model and the viscous term of a step walk them both (with the model on, the two
+// sums walked the whole list with its skin and evaluated the same gradients twice; the same sums to the bit).
+struct SupportPairs {
+  std::vector<int> off, b;
+  std::vector<double> gx, gy, r2;
+};
+void BuildSupportPairs(const Context &c, SupportPairs *sp);
+
 PetscErrorCode ViscosityPredict(const Context &c, double dt, std::vector<double> &us, std::vector<double> &vs,
-                                const std::vector<double> *nut = nullptr);
+                                const std::vector<double> *nut = nullptr, const SupportPairs *sp = nullptr);
 
 // -sph_sgs smagorinsky: nu_t = (cs dx)^2 |S| of the owned fluid particles from the velocities u, v (owned and
-// ghosts); zero elsewhere.
+// ghosts); zero elsewhere. sp: the support's pairs (BuildSupportPairs), or the whole list when null.
 PetscErrorCode SpsEddyViscosity(const Context &c, double cs, const std::vector<double> &u,
-                                const std::vector<double> &v, std::vector<double> &nut);
+                                const std::vector<double> &v, std::vector<double> &nut,
+                                const SupportPairs *sp = nullptr);
 
 // Effect surface_tension: u~ += dt sigma kappa n / rho_m at the positions x^n (surface_tension.cpp), with n
 // the colour gradient and kappa the curvature, kept in w for the snapshots (kappa of the owned particles,

@@ -104,6 +104,7 @@ private:
   // Diagnostics of the last step.
   PetscInt n_surface_ = 0, crossings_ = 0, missed_ = 0, skin_exceeded_ = 0;
   bool skin_warned_ = false; // the warning once per run, a restarted one too
+  SupportPairs sp_; // -sph_sgs smagorinsky: the support's pairs at x^n, shared by the SGS and viscous sums
   // A fluid particle must never cross a wall: reflect particle a's new position back and stop its normal
   // motion. Returns the number of walls it had crossed (counted in wall_crossings).
   int WallGuard(PetscInt a) {
@@ -722,13 +723,14 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
         PetscCall(LogEvent("SGSModel", &ev));
         PetscCall(PetscLogEventBegin(ev, 0, 0, 0, 0));
         nut_.assign(N, 0.0);
-        PetscCall(SpsEddyViscosity(ctx_, sgs_cs_, P_.u, P_.v, nut_));
+        BuildSupportPairs(ctx_, &sp_);
+        PetscCall(SpsEddyViscosity(ctx_, sgs_cs_, P_.u, P_.v, nut_, &sp_));
         PetscCall(P_.Refresh(nut_));
         double loc = 0;
         for (PetscInt a = 0; a < n; ++a) loc = std::max(loc, nut_[a]);
         PetscCallMPI(MPI_Allreduce(&loc, &nut_max_, 1, MPI_DOUBLE, MPI_MAX, P_.comm));
         PetscCall(PetscLogEventEnd(ev, 0, 0, 0, 0));
-        PetscCall(ViscosityPredict(ctx_, dt, us_, vs_, &nut_));
+        PetscCall(ViscosityPredict(ctx_, dt, us_, vs_, &nut_, &sp_));
       } else
         PetscCall(ViscosityPredict(ctx_, dt, us_, vs_));
     }

@@ -50,7 +50,8 @@ inline bool WallRelativeVelocity(const Context &c, PetscInt a, PetscInt b, const
 // template, so the laminar path has no per-pair test).
 template <bool Sgs>
 void ViscousAcceleration(const Context &c, const std::vector<double> &us, const std::vector<double> &vs,
-                         const double *nut, std::vector<double> &ax, std::vector<double> &ay) {
+                         const double *nut, const SupportPairs *sp, std::vector<double> &ax,
+                         std::vector<double> &ay) {
   const Particles &P = *c.P;
   const NeighbourList &nl = *c.nl;
   const double support = c.kernel->Support();
@@ -59,12 +60,18 @@ void ViscousAcceleration(const Context &c, const std::vector<double> &us, const 
     if (P.kind[a] != FluidParticle) continue;
     const double mua = mu(a);
     double sx = 0, sy = 0;
-    for (int k = nl.offset[a]; k < nl.offset[a + 1]; ++k) {
-      const int b = nl.index[k];
-      const double xab = P.x[a] - P.x[b], yab = P.y[a] - P.y[b], r2 = xab * xab + yab * yab;
-      if (r2 >= support * support) continue;
-      double gx, gy;
-      c.kernel->Grad(xab, yab, &gx, &gy);
+    const int k0 = sp ? sp->off[a] : nl.offset[a], k1 = sp ? sp->off[a + 1] : nl.offset[a + 1];
+    for (int k = k0; k < k1; ++k) {
+      const int b = sp ? sp->b[k] : nl.index[k];
+      const double xab = P.x[a] - P.x[b], yab = P.y[a] - P.y[b];
+      double gx, gy, r2;
+      if (sp)
+        gx = sp->gx[k], gy = sp->gy[k], r2 = sp->r2[k];
+      else {
+        r2 = xab * xab + yab * yab;
+        if (r2 >= support * support) continue;
+        c.kernel->Grad(xab, yab, &gx, &gy);
+      }
       double uab, vab, mub;
       if (P.kind[b] == FluidParticle)
         uab = us[a] - us[b], vab = vs[a] - vs[b], mub = mu(b);
@@ -81,8 +88,28 @@ void ViscousAcceleration(const Context &c, const std::vector<double> &us, const 
 }
 } // namespace
 
+void BuildSupportPairs(const Context &c, SupportPairs *sp) {
+  const Particles &P = *c.P;
+  const NeighbourList &nl = *c.nl;
+  const double support = c.kernel->Support();
+  sp->off.assign(P.n_own + 1, 0);
+  sp->b.clear(), sp->gx.clear(), sp->gy.clear(), sp->r2.clear();
+  for (PetscInt a = 0; a < P.n_own; ++a) {
+    if (P.kind[a] == FluidParticle)
+      for (int k = nl.offset[a]; k < nl.offset[a + 1]; ++k) {
+        const int b = nl.index[k];
+        const double xab = P.x[a] - P.x[b], yab = P.y[a] - P.y[b], r2 = xab * xab + yab * yab;
+        if (r2 >= support * support) continue;
+        double gx, gy;
+        c.kernel->Grad(xab, yab, &gx, &gy);
+        sp->b.push_back(b), sp->gx.push_back(gx), sp->gy.push_back(gy), sp->r2.push_back(r2);
+      }
+    sp->off[a + 1] = (int)sp->b.size();
+  }
+}
+
 PetscErrorCode ViscosityPredict(const Context &c, double dt, std::vector<double> &us, std::vector<double> &vs,
-                                const std::vector<double> *nut) {
+                                const std::vector<double> *nut, const SupportPairs *sp) {
   PetscLogEvent ev;
   PetscFunctionBeginUser;
   PetscCall(LogEvent("Viscosity", &ev));
@@ -90,9 +117,9 @@ PetscErrorCode ViscosityPredict(const Context &c, double dt, std::vector<double>
   const PetscInt n = c.P->n_own;
   std::vector<double> ax(n, 0), ay(n, 0);
   if (nut)
-    ViscousAcceleration<true>(c, us, vs, nut->data(), ax, ay);
+    ViscousAcceleration<true>(c, us, vs, nut->data(), sp, ax, ay);
   else
-    ViscousAcceleration<false>(c, us, vs, nullptr, ax, ay);
+    ViscousAcceleration<false>(c, us, vs, nullptr, sp, ax, ay);
   for (PetscInt a = 0; a < n; ++a) us[a] += dt * ax[a], vs[a] += dt * ay[a];
   PetscCall(PetscLogEventEnd(ev, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -102,7 +129,8 @@ PetscErrorCode ViscosityPredict(const Context &c, double dt, std::vector<double>
 // dx)^2 |S|, |S| = sqrt(2 S:S), S from the SPH velocity gradient sum_b V_b (u_b - u_a) (x) grad_a W_ab;
 // no-slip wall neighbours carry Morris's mirrored velocity. Owned fluid particles only.
 PetscErrorCode SpsEddyViscosity(const Context &c, double cs, const std::vector<double> &u,
-                                const std::vector<double> &v, std::vector<double> &nut) {
+                                const std::vector<double> &v, std::vector<double> &nut,
+                                const SupportPairs *sp) {
   PetscFunctionBeginUser;
   const Particles &P = *c.P;
   const NeighbourList &nl = *c.nl;
@@ -111,12 +139,17 @@ PetscErrorCode SpsEddyViscosity(const Context &c, double cs, const std::vector<d
     nut[a] = 0;
     if (P.kind[a] != FluidParticle) continue;
     double gxx = 0, gxy = 0, gyx = 0, gyy = 0; // g_ij = d u_i / d x_j
-    for (int k = nl.offset[a]; k < nl.offset[a + 1]; ++k) {
-      const int b = nl.index[k];
-      const double xab = P.x[a] - P.x[b], yab = P.y[a] - P.y[b], r2 = xab * xab + yab * yab;
-      if (r2 >= support * support) continue;
+    const int k0 = sp ? sp->off[a] : nl.offset[a], k1 = sp ? sp->off[a + 1] : nl.offset[a + 1];
+    for (int k = k0; k < k1; ++k) {
+      const int b = sp ? sp->b[k] : nl.index[k];
       double wx, wy;
-      c.kernel->Grad(xab, yab, &wx, &wy);
+      if (sp)
+        wx = sp->gx[k], wy = sp->gy[k];
+      else {
+        const double xab = P.x[a] - P.x[b], yab = P.y[a] - P.y[b], r2 = xab * xab + yab * yab;
+        if (r2 >= support * support) continue;
+        c.kernel->Grad(xab, yab, &wx, &wy);
+      }
       double du, dv; // u_b - u_a
       if (P.kind[b] == FluidParticle)
         du = u[b] - u[a], dv = v[b] - v[a];
