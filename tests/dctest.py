@@ -240,8 +240,8 @@ def cmd_restart(a):
     # The run's counters in summary.json: the restarted run reports the whole run's, as the unbroken one does.
     s1 = json.load(open(os.path.join(full, "summary.json")))
     s2 = json.load(open(os.path.join(half, "summary.json")))
+    lo, hi = (float(v) for v in a.same_range.split(",")) if a.same_range else (-math.inf, math.inf)
     for k in a.same:
-        lo, hi = (float(v) for v in a.same_range.split(",")) if a.same_range else (-math.inf, math.inf)
         print(f"summary {k}: unbroken {s1.get(k)}, restarted {s2.get(k)}")
         if k not in s1 or s1[k] != s2.get(k):
             fail(f"summary.json {k}: the restarted run's {s2.get(k)} differs from the unbroken run's {s1.get(k)}")

@@ -261,7 +261,6 @@ PetscErrorCode Run::CheckpointWrite(const char *name) {
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(ev_ckpt_, 0, 0, 0, 0));
   std::string file = Path(name), tmp = file + ".tmp";
-  if (std::string(name) == "checkpoint.h5") ckpt_t_ = t_;
   PetscCall(OpenHdf5(comm_, tmp, FILE_MODE_WRITE, &h5));
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "time", PETSC_REAL, &t_));
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "step", PETSC_INT, &step_));
@@ -273,6 +272,7 @@ PetscErrorCode Run::CheckpointWrite(const char *name) {
   PetscCall(method_->Checkpoint(h5));
   PetscCall(PetscViewerDestroy(&h5));
   PetscCall(AtomicCommit(comm_, tmp, file));
+  if (file == Path("checkpoint.h5")) ckpt_t_ = t_; // written whole: the last good state on disk
   PetscCall(PetscLogEventEnd(ev_ckpt_, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -38,9 +38,6 @@ struct Context {
 double GravityAcceleration(const Context &c, PetscInt a);
 PetscErrorCode GravityPredict(const Context &c, double dt, std::vector<double> &us, std::vector<double> &vs);
 
-// eq. 2-3: u~ += dt sum_b m_b (mu_a + mu_b) u~_ab / (rho_a rho_b (r^2 + eta^2)) x_ab . grad_a W_ab at the
-// positions x^n, with the velocities us, vs (owned and ghosts) as they come from eq. 1.
-// nut (owned and ghosts; -sph_sgs smagorinsky) adds rho0 nu_t to each particle's mu.
 // The pairs of the owned fluid particles inside the support at x^n, in list order, with their kernel
 // gradients and r^2: the SGS model and the viscous term of a step walk them both (with the model on, the two
 // sums walked the whole list with its skin and evaluated the same gradients twice; the same sums to the bit).
@@ -50,6 +47,10 @@ struct SupportPairs {
 };
 void BuildSupportPairs(const Context &c, SupportPairs *sp);
 
+// eq. 2-3: u~ += dt sum_b m_b (mu_a + mu_b) u~_ab / (rho_a rho_b (r^2 + eta^2)) x_ab . grad_a W_ab at the
+// positions x^n, with the velocities us, vs (owned and ghosts) as they come from eq. 1.
+// nut (owned and ghosts; -sph_sgs smagorinsky) adds rho0 nu_t to each particle's mu. sp: the support's pairs
+// (BuildSupportPairs), or the whole list when null.
 PetscErrorCode ViscosityPredict(const Context &c, double dt, std::vector<double> &us, std::vector<double> &vs,
                                 const std::vector<double> *nut = nullptr, const SupportPairs *sp = nullptr);
 

@@ -224,7 +224,7 @@ dcflow_test(restart_sph_periodic "mpi2;stability" ${DCTEST} restart --dcflow ${D
 # The run's counters carry over a restart: the fixed step of cli_sph_skin_exceeded, broken at step 50 of 100
 # (its steps outrun the skin from step ~47), reports the unbroken run's count (without them in the checkpoint the
 # restarted run counted only its own).
-dcflow_test(restart_sph_counters stability ${DCTEST} restart --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 1
+dcflow_test(restart_sph_counters "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 2
             --steps 50 --rtol 0 --same sph_skin_exceeded --same-range 10,100
             --out ${CMAKE_CURRENT_BINARY_DIR}/restart_sph_counters -- ${SPH_DAM} -sph_dx 0.004 -dt 1.5e-3
             -sph_cfl_max 5 -sph_search_every 1)
