@@ -60,6 +60,10 @@ private:
             fs_thresh_ = 1.5;
   PetscReal shift_ = 2.0, lapcorr_limit_ = 0.5;
   PetscReal contrast_ = 1.0; // -sph_density_contrast
+  // -sph_residual_time (-1: auto); under a fixed -dt (fixed_dt_) the step's stable limit without the growth
+  // bound (dt_stable_, from StableDt) stands in for it.
+  PetscReal residual_time_ = -1, dt_stable_ = 0;
+  bool fixed_dt_ = false;
   PetscBool buoyancy_set_ = PETSC_FALSE, negp_set_ = PETSC_FALSE;
   PetscInt negp_ = 0;     // -sph_negative_pressure
   PetscInt pair_rho_ = 1; // -sph_pair_density
@@ -164,7 +168,7 @@ PetscErrorCode SphMethod::SetFromOptions() {
   PetscFunctionBeginUser;
   for (const char *o : {"-sph_dx", "-sph_h_factor", "-sph_wall_beta_max", "-sph_shift", "-sph_cfl",
                         "-sph_cfl_max", "-sph_dt_growth", "-sph_skin", "-sph_free_surface",
-                        "-sph_laplacian_correction_limit", "-sph_density_contrast"})
+                        "-sph_laplacian_correction_limit", "-sph_density_contrast", "-sph_residual_time"})
     PetscCall(OptionCheckReal(o));
   for (const char *o : {"-sph_search_every", "-sph_wall_layers"}) PetscCall(OptionCheckInt(o));
   PetscOptionsBegin(PETSC_COMM_WORLD, NULL, "ISPH method (-method sph; petsc_options/methods/sph*.opts)",
@@ -232,6 +236,19 @@ PetscErrorCode SphMethod::SetFromOptions() {
                              "", cfl_max_, &cfl_max_, NULL));
   PetscCall(PetscOptionsReal("-sph_dt_growth", "Largest ratio of one adaptive step to the previous", "",
                              growth_, &growth_, NULL));
+  PetscCall(PetscOptionsReal(
+      "-sph_residual_time",
+      "Time [s] over which the PPE removes the divergence the start-of-step velocity u^n still has at the "
+      "predicted positions (the residual of the last projection; eq. 8's gradient is not the gradient eq. "
+      "7's "
+      "Laplacian stands for, so the residual comes back every step and, removed whole, gives a pressure ~ "
+      "1/dt "
+      "that slows the flow as the step shrinks: the lock exchange's kinetic energy at t = 1.2 s 46 % below "
+      "the "
+      "LES at dt = 1e-4 s); -1 (default): under a fixed -dt the adaptive step's own limit, under the "
+      "adaptive "
+      "step dt itself (nothing changes there); 0: every step (eq. 6 as written)",
+      "", residual_time_, &residual_time_, NULL));
   PetscCall(PetscOptionsInt("-sph_search_every",
                             "Rebuild the neighbour lists at least every N steps (paper: 50); sooner when a "
                             "particle moved half the skin",
@@ -265,7 +282,7 @@ PetscErrorCode SphMethod::SetFromOptions() {
       PetscOptionsReal("-sph_wall_beta_max",
                        "No-slip walls: the cap of the wall velocity factor beta = 1 + d_b / d_a (6: none "
                        "on the lattice of three layers; Morris et al. 1997's 1.5 lets the first fluid row "
-                       "slip, a Poiseuille flow 4 %% too fast)",
+                       "slip, a Poiseuille flow 4 % too fast)",
                        "", ctx_.beta_max, &ctx_.beta_max, NULL));
   PetscCall(PetscOptionsInt("-sph_wall_layers", "Layers of wall particles (paper: 3)", "", layers_, &layers_,
                             NULL));
@@ -303,6 +320,14 @@ PetscErrorCode SphMethod::SetFromOptions() {
                "option -sph_laplacian_correction_limit: %.6g must be in [0, 1]", (double)lapcorr_limit_);
   DcCheckInput(ctx_.beta_max >= 1, "option -sph_wall_beta_max: %.6g must be >= 1", ctx_.beta_max);
   DcCheckInput(layers_ >= 1 && layers_ <= 6, "option -sph_wall_layers: %d must be in [1, 6]", (int)layers_);
+  DcCheckInput(residual_time_ >= 0 || residual_time_ == -1,
+               "option -sph_residual_time: %.6g must be >= 0 (or -1: auto)", (double)residual_time_);
+  {
+    PetscReal dt = 0;
+    PetscBool set = PETSC_FALSE;
+    PetscCall(PetscOptionsGetReal(NULL, NULL, "-dt", &dt, &set)); // the driver's; read here for the default
+    fixed_dt_ = set && dt > 0;
+  }
   PetscCall(ppe_.SetFromOptions());
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -665,6 +690,7 @@ PetscErrorCode SphMethod::StableDt(DtLimit *lim) {
     const double nu = std::max(scene_->dense.nu, scene_->Void() ? 0.0 : scene_->ambient.nu) + nut_max_;
     if (nu > 0) lim->Min(0.125 * h_ * h_ / nu, "viscous");
   }
+  dt_stable_ = lim->dt < PETSC_MAX_REAL ? lim->dt : 0.1 * h_; // -sph_residual_time auto under a fixed -dt
   if (dt_prev_ > 0) lim->Min(growth_ * dt_prev_, "growth");
   if (!(lim->dt < PETSC_MAX_REAL)) lim->Min(0.1 * h_, "start"); // nothing moves and nothing acts
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -780,8 +806,13 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
   double rho_err = 0;
   PetscInt nsurf = 0;
   const Scene &sc = *scene_;
+  // -sph_residual_time tau > dt: of the divergence the start-of-step velocity u^n has at x~ (the last
+  // projection's residual), the PPE removes the part dt / tau this step, the rest of div u~ (this step's
+  // forces) whole.
+  const double tau = residual_time_ >= 0 ? residual_time_ : (fixed_dt_ ? dt_stable_ : 0.0);
+  const double keep = tau > dt ? 1 - dt / tau : 0.0;
   for (PetscInt a = 0; a < n; ++a) {
-    double div = 0, divr = 0;
+    double div = 0, divr = 0, divn = 0;
     const bool fluid_a = P_.kind[a] == FluidParticle;
     // The free surface is found from div r over the fluid and its mirror images in the walls next to it (not
     // the wall particles themselves: a wall above the water line would hide the surface at the wall).
@@ -810,13 +841,16 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
       pairGx_[k] = gx, pairGy_[k] = gy, pairF_[k] = (xab * gx + yab * gy) / (r2 + ctx_.eta2);
       if (pairF_[k] != 0) act_k_.push_back(k);
       // Under -sph_wall_pressure neumann the walls enter through the Neumann condition of step 3 instead.
-      if (wallp_ == 1 || P_.kind[b] == FluidParticle)
+      if (wallp_ == 1 || P_.kind[b] == FluidParticle) {
         div += V * ((us_[a] - us_[b]) * gx + (vs_[a] - vs_[b]) * gy);
+        if (keep > 0) divn += V * ((P_.u[a] - P_.u[b]) * gx + (P_.v[a] - P_.v[b]) * gy);
+      }
       if (!free_surface_ || !fluid_a || P_.kind[b] != FluidParticle) continue;
       divr -= V * (xab * gx + yab * gy);
       images(xs_[b], ys_[b]);
     }
     act_off_[a + 1] = (int)act_k_.size();
+    div -= keep * divn;
     rhot_[a] = ctx_.rho0[a] * (1 + dt * div);
     src[a] = -div / dt; // (rho0 - rho~) / (rho0 dt^2)
     rho_err = std::max(rho_err, std::fabs(dt * div));
@@ -1378,6 +1412,8 @@ void SphMethod::Describe(Json *j) const {
   j->Str("sph_negative_pressure", negp_names[negp_]);
   j->Str("sph_pair_density", pair_names[pair_rho_]);
   j->Str("sph_buoyancy", buoyancy_names[buoyancy_]).Num("sph_cfl", cfl_).Str("sph_sgs", sgs_names[sgs_]);
+  j->Str("sph_residual_time", residual_time_ >= 0 ? std::to_string(residual_time_)
+                                                  : (fixed_dt_ ? "auto (the stable step)" : "auto (dt)"));
   if (contrast_ != 1)
     j->Num("sph_density_contrast", contrast_)
         .Num("sph_dense_rho", scene_->dense.rho)

@@ -114,6 +114,16 @@ dcflow_test(cli_sph_skin_exceeded cli ${DCTEST} run --dcflow ${DCFLOW} --mpiexec
             --out ${CMAKE_CURRENT_BINARY_DIR}/sph_skin_fixed --expect sph_skin_exceeded=1,100 -- ${SPH_DAM}
             -sph_dx 0.004 -t_end 0.15 -dt 1.5e-3 -sph_cfl_max 5)
 
+# A fixed step far below the stable one gives the same flow (-sph_residual_time auto): the lock exchange at dx 2 cm,
+# dt = 2e-4 s (6 000 steps, ~25 s on 2 ranks), kinetic energy at t = 1.2 s within 10 % of dcflow's VOF-LES
+# (methods/les.opts, 400 x 40, 1 rank: 0.06372 J/m; 2026-12-14). Measured 0.06133 (-3.7 %); the adaptive step
+# gives 0.06813 (+6.9 %). With the projection's residual removed whole every step (-sph_residual_time 0, eq. 6 as
+# written) the pressure grows as 1/dt and the current slows: 0.04652 (-27 %), and the test fails.
+dcflow_test(verification_sph_fixed_dt "verification;mpi2" ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}"
+            -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/sph_fixed_dt --expect kinetic_energy=0.05735,0.07009 --
+            ${SPH_LOCK} -sph_dx 0.02 -t_end 1.2 -dt 2e-4)
+cli_error(sph_residual_time_negative 1 "option -sph_residual_time: -2 must be >= 0" ${SPH_LOCK} -sph_residual_time -2)
+
 # --- validation ------------------------------------------------------------------------------------------------
 # Lock exchange at the real saltwater ratio 1012/998, g = 9.81 (the paper had to enlarge the difference):
 # Fr = U / sqrt(g'H) in [0.40, 0.50] as for the LES (Benjamin 1968: 0.5 without losses). dx = 0.01 m, 2 ranks.
