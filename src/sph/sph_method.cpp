@@ -238,16 +238,11 @@ PetscErrorCode SphMethod::SetFromOptions() {
                              growth_, &growth_, NULL));
   PetscCall(PetscOptionsReal(
       "-sph_residual_time",
-      "Time [s] over which the PPE removes the divergence the start-of-step velocity u^n still has at the "
-      "predicted positions (the residual of the last projection; eq. 8's gradient is not the gradient eq. "
-      "7's "
-      "Laplacian stands for, so the residual comes back every step and, removed whole, gives a pressure ~ "
-      "1/dt "
-      "that slows the flow as the step shrinks: the lock exchange's kinetic energy at t = 1.2 s 46 % below "
-      "the "
-      "LES at dt = 1e-4 s); -1 (default): under a fixed -dt the adaptive step's own limit, under the "
-      "adaptive "
-      "step dt itself (nothing changes there); 0: every step (eq. 6 as written)",
+      "Time [s] over which the PPE removes the divergence that the start-of-step velocity keeps at the "
+      "predicted positions (the last projection's residual, which comes back every step because eq. 8's "
+      "gradient is not the one eq. 7's Laplacian stands for; removed whole, its pressure grows as 1/dt and "
+      "the flow slows as the step shrinks). -1 (default): under a fixed -dt the adaptive step's own limit, "
+      "under the adaptive step dt itself (nothing changes there); 0: every step (eq. 6 as written)",
       "", residual_time_, &residual_time_, NULL));
   PetscCall(PetscOptionsInt("-sph_search_every",
                             "Rebuild the neighbour lists at least every N steps (paper: 50); sooner when a "
@@ -1412,8 +1407,10 @@ void SphMethod::Describe(Json *j) const {
   j->Str("sph_negative_pressure", negp_names[negp_]);
   j->Str("sph_pair_density", pair_names[pair_rho_]);
   j->Str("sph_buoyancy", buoyancy_names[buoyancy_]).Num("sph_cfl", cfl_).Str("sph_sgs", sgs_names[sgs_]);
-  j->Str("sph_residual_time", residual_time_ >= 0 ? std::to_string(residual_time_)
-                                                  : (fixed_dt_ ? "auto (the stable step)" : "auto (dt)"));
+  char rt[40];
+  std::snprintf(rt, sizeof rt, "%g", (double)residual_time_);
+  j->Str("sph_residual_time",
+         residual_time_ >= 0 ? rt : (fixed_dt_ ? "auto (the stable step)" : "auto (dt)"));
   if (contrast_ != 1)
     j->Num("sph_density_contrast", contrast_)
         .Num("sph_dense_rho", scene_->dense.rho)
