@@ -122,6 +122,11 @@ dcflow_test(cli_sph_skin_exceeded cli ${DCTEST} run --dcflow ${DCFLOW} --mpiexec
 dcflow_test(verification_sph_fixed_dt "verification;mpi2" ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}"
             -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/sph_fixed_dt --expect kinetic_energy=0.05735,0.07009 --
             ${SPH_LOCK} -sph_dx 0.02 -t_end 1.2 -dt 2e-4)
+# Its restart is exact: the relaxation's time (the stable step's limit) comes from the checkpointed state, so 50 +
+# 50 steps give the unbroken 100 steps' particles to the bit (measured: every field 0 apart).
+dcflow_test(restart_sph_fixed_dt "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 2
+            --steps 50 --rtol 0 --out ${CMAKE_CURRENT_BINARY_DIR}/restart_sph_fixed_dt -- ${SPH_LOCK} -sph_dx 0.02
+            -dt 2e-4 -t_end 1)
 cli_error(sph_residual_time_negative 1 "option -sph_residual_time: -2 must be >= 0" ${SPH_LOCK} -sph_residual_time -2)
 
 # --- validation ------------------------------------------------------------------------------------------------
