@@ -21,9 +21,12 @@ methods/sph.opts (ISPH: assembled PPE, adaptive dt). The solver and scheme choic
                 implicit viscosity by BiCGStab + ILU, dynamic SGS with Van Driest), on the same grids
   sph_explicit  the paper's PPE in dcflow's ISPH: methods/sph.opts with the explicit Jacobi iteration of eq. 7
                 (50 sweeps to 1e-4) at the paper's fixed dt = 2e-5 s; the solver choice alone
-  sph_paper     the paper's ISPH as written (methods/sph_paper.opts: that PPE and dt, g on every particle,
-                no shifting, a search every 50 steps)
-Both take 600 000 steps to the lock exchange's t = 12 s, so their lock runs are only --explicit-lock.
+  sph_paper     the paper's ISPH at the real ratio (methods/sph_paper.opts: that PPE and dt, a search every
+                50 steps, with the stratification's hydrostatic pressure out of the PPE and shifting); not yet
+                in results/accuracy_cost.*
+  sph_paper_literal  the paper's ISPH as written (with methods/sph_paper_literal.opts: g on every particle, no
+                shifting; the rows labelled so were run as sph_paper.opts before 2026-12-14, the same options)
+All three take 600 000 steps to the lock exchange's t = 12 s, so their lock runs are only --explicit-lock.
 The ISPH's own solver and step choices run on the default spacings (--sph-lock, --sph-dam):
   sph_icc       the PPE with CG + block-Jacobi ICC (solvers/ppe_bjacobi_icc.opts): a cheap set-up, more
                 iterations
@@ -68,7 +71,9 @@ SPH_VARIANTS = {
     "sph_explicit": ("explicit PPE, dt 2e-5", ["-options_file", f"{OPT}/methods/sph.opts", "-sph_ppe", "explicit",
                                                "-sph_explicit_max_it", "50", "-sph_explicit_rtol", "1e-4", "-dt",
                                                "2e-5"]),
-    "sph_paper": ("paper ISPH (sph_paper.opts)", ["-options_file", f"{OPT}/methods/sph_paper.opts"]),
+    "sph_paper": ("paper ISPH, real ratio (sph_paper.opts)", ["-options_file", f"{OPT}/methods/sph_paper.opts"]),
+    "sph_paper_literal": ("paper ISPH as written (sph_paper_literal.opts)", [
+        "-options_file", f"{OPT}/methods/sph_paper.opts", "-options_file", f"{OPT}/methods/sph_paper_literal.opts"]),
 }
 ICC = ["-options_file", f"{OPT}/solvers/ppe_bjacobi_icc.opts"]
 ICC4 = ["-options_file", f"{OPT}/solvers/ppe_icc_rtol4.opts"]

@@ -3,17 +3,19 @@
 the assembled PPE with the adaptive dt and a VOF-LES reference: the wall time and the front error of each (issue 4's
 first point of "what accuracy costs in time").
 
-  bench/lock_explicit.py [--explicit sph|paper|paper_variant] [--dx 0.0075] [--ranks 2] [--les 800x80] [--t-end 18.1]
+  bench/lock_explicit.py [--explicit sph|paper|paper_literal|paper_variant] [--dx 0.0075] [--ranks 2] [--les 800x80] [--t-end 18.1]
                          [--tag NAME] [--seed DIR [DIR ...]] [--analyse-only]
 
 The three runs (scenes/lock_exchange.opts, the real density ratio 1012/998 at g = 9.81; methods/sph.opts):
   assembled  the PPE by CG + BoomerAMG, adaptive dt (sph.opts)
   explicit   the paper's Jacobi iteration of eq. 7, 50 sweeps to rtol 1e-4, dt = 2e-5 s: ~900 000 steps, hours;
              --explicit sph (default): sph.opts with that PPE and dt (the solver choice alone); --explicit paper:
-             methods/sph_paper.opts, the paper's ISPH as written (also g on every particle, no shifting, a
-             neighbour search every 50 steps), in its own folder and results (tag 'paper' unless --tag);
-             --explicit paper_variant: the same with methods/sph_paper_variant.opts on top, the paper's own
-             device (section 5-1: 7 times the density difference under g / 7, the same g'; tag 'paper_variant')
+             methods/sph_paper.opts, the paper's ISPH at the real ratio (also a neighbour search every 50 steps,
+             with the stratification's hydrostatic pressure out of the PPE and shifting), in its own folder and
+             results (tag 'paper' unless --tag); --explicit paper_literal: with methods/sph_paper_literal.opts on
+             top, the paper's ISPH as written (g on every particle, no shifting); --explicit paper_variant: the
+             literal one with methods/sph_paper_variant.opts on top, the paper's own device (section 5-1: 7 times
+             the density difference under g / 7, the same g'; tag 'paper_variant')
   les        methods/les.opts on --les, the reference of the nose history (as bench/accuracy_cost.py)
 Both ISPH runs take the paper's eq. 7 / eq. 8 pair coupling (-sph_pair_density paper; at the ratio 1.014 the
 pair-mean default differs from it by the ratio's 0.7 %).
@@ -35,7 +37,7 @@ from benchlib import DCFLOW, ENV, MPIEXEC, machine as machine_line, nose_error, 
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-ap.add_argument("--explicit", choices=["sph", "paper", "paper_variant"], default="sph")
+ap.add_argument("--explicit", choices=["sph", "paper", "paper_literal", "paper_variant"], default="sph")
 ap.add_argument("--dx", default="0.0075")
 ap.add_argument("--ranks", type=int, default=2)
 ap.add_argument("--les", default="800x80")
@@ -58,6 +60,8 @@ if a.explicit == "sph":
                       "2e-5"] + SEGMENT
 else:  # sph_paper.opts sets the PPE, its sweeps, dt, the coupling, buoyancy, shifting and search interval itself
     EXPLICIT = SCENE + ["-options_file", f"{OPT}/methods/sph_paper.opts", "-sph_dx", a.dx] + SEGMENT
+    if a.explicit in ("paper_literal", "paper_variant"):
+        EXPLICIT += ["-options_file", f"{OPT}/methods/sph_paper_literal.opts"]
     if a.explicit == "paper_variant":
         EXPLICIT += ["-options_file", f"{OPT}/methods/sph_paper_variant.opts"]
 nx, ny = a.les.split("x")
@@ -186,7 +190,8 @@ machine = machine_line()
 write_csv(path + ".csv", rows, [f"bench/lock_explicit.py, {machine}", f"ISPH dx {a.dx}, {a.ranks} ranks, LES {a.les}"])
 with open(path + ".md", "w") as f:
     what = {"sph": "sph.opts with the paper PPE and dt", "paper": "methods/sph_paper.opts",
-            "paper_variant": "methods/sph_paper.opts + sph_paper_variant.opts"}[a.explicit]
+            "paper_literal": "methods/sph_paper.opts + sph_paper_literal.opts",
+            "paper_variant": "methods/sph_paper.opts + sph_paper_literal.opts + sph_paper_variant.opts"}[a.explicit]
     f.write(f"Machine: {machine}; ISPH dx = {a.dx} m, {a.ranks} ranks; reference VOF-LES {a.les}; t0 = {t0:.4g} s; "
             f"explicit run: {what}\n\n")
     f.write("| run | dt | t/t0 reached | steps | wall s | ms/step (median) | steps x median | nose error vs LES "
