@@ -152,10 +152,11 @@ dcflow_test(validation_lock_exchange_sph_contrast "validation;mpi2" ${DCTEST} ru
             ${SPH_LOCK} -sph_dx 0.01 -options_file ${OPTS}/methods/sph_paper_variant.opts)
 # The paper's ISPH at the real ratio (methods/sph_paper.opts: the explicit Farahani PPE, eq. 7 / 8's pair
 # coupling, a search every 50 steps; the stratification's hydrostatic pressure out of the PPE and shifting) at dx
-# 1 cm and dt 5e-4 s (25 times the paper's; 12 200 steps to t/t0 = 5, ~70 s on 2 ranks): Fr over t/t0 in [2, 5]
-# in the band. Measured 0.4798 on 1 rank (2026-12-14). The paper's scheme as written (+ sph_paper_literal.opts:
-# g on every particle, no shifting) gives 0.2701, g on every particle with the shifting kept 0.2297: the test
-# fails. Without the shifting alone it stays in band here (0.4322; at dx 7.5 mm and dt 2e-4 Fr 0.39).
+# 1 cm and dt 5e-4 s (25 times the paper's; 12 200 steps to t/t0 = 5, ~75 s on 2 ranks): Fr over t/t0 in [2, 5]
+# in the band. Measured 0.4798 on 1 and 2 ranks (2026-12-14). The paper's scheme as written (+
+# sph_paper_literal.opts: g on every particle, no shifting) gives 0.2701, g on every particle with the shifting
+# kept 0.2297: the test fails. Without the shifting alone it stays in band here (0.4322; at dx 7.5 mm and dt 2e-4
+# Fr 0.39).
 dcflow_test(validation_lock_exchange_sph_paper "validation;mpi2" ${DCTEST} run --dcflow ${DCFLOW}
             --mpiexec "${MPIRUN_STR}" -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/lock_sph_paper --expect front_fr=0.40,0.50
             -- -options_file ${OPTS}/scenes/lock_exchange.opts -options_file ${OPTS}/methods/sph_paper.opts
