@@ -3,8 +3,8 @@
 the assembled PPE with the adaptive dt and a VOF-LES reference: the wall time and the front error of each (issue 4's
 first point of "what accuracy costs in time").
 
-  bench/lock_explicit.py [--explicit sph|paper|paper_literal|paper_variant] [--dx 0.0075] [--ranks 2] [--les 800x80] [--t-end 18.1]
-                         [--tag NAME] [--seed DIR [DIR ...]] [--analyse-only]
+  bench/lock_explicit.py [--explicit sph|paper|paper_literal|paper_variant] [--dx 0.0075] [--ranks 2]
+                         [--les 800x80] [--t-end 18.1] [--tag NAME] [--seed DIR [DIR ...]] [--analyse-only]
 
 The three runs (scenes/lock_exchange.opts, the real density ratio 1012/998 at g = 9.81; methods/sph.opts):
   assembled  the PPE by CG + BoomerAMG, adaptive dt (sph.opts)
@@ -37,7 +37,10 @@ from benchlib import DCFLOW, ENV, MPIEXEC, machine as machine_line, nose_error, 
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-ap.add_argument("--explicit", choices=["sph", "paper", "paper_literal", "paper_variant"], default="sph")
+# The method files of each --explicit choice after sph (each choice the one before it plus one file).
+PAPER_FILES = {"paper": ["sph_paper"], "paper_literal": ["sph_paper", "sph_paper_literal"],
+               "paper_variant": ["sph_paper", "sph_paper_literal", "sph_paper_variant"]}
+ap.add_argument("--explicit", choices=["sph"] + list(PAPER_FILES), default="sph")
 ap.add_argument("--dx", default="0.0075")
 ap.add_argument("--ranks", type=int, default=2)
 ap.add_argument("--les", default="800x80")
@@ -59,11 +62,8 @@ if a.explicit == "sph":
     EXPLICIT = SPH + ["-sph_ppe", "explicit", "-sph_explicit_max_it", "50", "-sph_explicit_rtol", "1e-4", "-dt",
                       "2e-5"] + SEGMENT
 else:  # sph_paper.opts sets the PPE, its sweeps, dt, the coupling, buoyancy, shifting and search interval itself
-    EXPLICIT = SCENE + ["-options_file", f"{OPT}/methods/sph_paper.opts", "-sph_dx", a.dx] + SEGMENT
-    if a.explicit in ("paper_literal", "paper_variant"):
-        EXPLICIT += ["-options_file", f"{OPT}/methods/sph_paper_literal.opts"]
-    if a.explicit == "paper_variant":
-        EXPLICIT += ["-options_file", f"{OPT}/methods/sph_paper_variant.opts"]
+    files = [x for f in PAPER_FILES[a.explicit] for x in ("-options_file", f"{OPT}/methods/{f}.opts")]
+    EXPLICIT = SCENE + files[:2] + ["-sph_dx", a.dx] + SEGMENT + files[2:]
 nx, ny = a.les.split("x")
 LES = SCENE + ["-options_file", f"{OPT}/methods/les.opts", "-les_nx", nx, "-les_ny", ny]
 # Options that may differ between the segments of one run (where it writes, what it continues from).
@@ -189,9 +189,8 @@ path = results_path("lock_explicit", a.tag)
 machine = machine_line()
 write_csv(path + ".csv", rows, [f"bench/lock_explicit.py, {machine}", f"ISPH dx {a.dx}, {a.ranks} ranks, LES {a.les}"])
 with open(path + ".md", "w") as f:
-    what = {"sph": "sph.opts with the paper PPE and dt", "paper": "methods/sph_paper.opts",
-            "paper_literal": "methods/sph_paper.opts + sph_paper_literal.opts",
-            "paper_variant": "methods/sph_paper.opts + sph_paper_literal.opts + sph_paper_variant.opts"}[a.explicit]
+    what = ("sph.opts with the paper PPE and dt" if a.explicit == "sph" else
+            "methods/" + " + ".join(f + ".opts" for f in PAPER_FILES[a.explicit]))
     f.write(f"Machine: {machine}; ISPH dx = {a.dx} m, {a.ranks} ranks; reference VOF-LES {a.les}; t0 = {t0:.4g} s; "
             f"explicit run: {what}\n\n")
     f.write("| run | dt | t/t0 reached | steps | wall s | ms/step (median) | steps x median | nose error vs LES "
