@@ -23,6 +23,7 @@ struct Context {
   double gx = 0;       // the body force along +x (-gravity_x), in full on every fluid particle
   double beta_max = 6; // the cap of Morris et al.'s wall velocity factor (-sph_wall_beta_max)
   bool wall[4] = {false, false, false, false}, noslip[4] = {false, false, false, false};
+  bool wall_function = false; // -sph_wall_function loglaw: the no-slip walls' shear from the log law
   // -sph_buoyancy stratified: the reference density as a function of height (bins of bg_dy from y = 0), the
   // initial horizontal mean; empty otherwise (rho_ref at every height).
   std::vector<double> rho_bg;
@@ -50,9 +51,12 @@ void BuildSupportPairs(const Context &c, SupportPairs *sp);
 // eq. 2-3: u~ += dt sum_b m_b (mu_a + mu_b) u~_ab / (rho_a rho_b (r^2 + eta^2)) x_ab . grad_a W_ab at the
 // positions x^n, with the velocities us, vs (owned and ghosts) as they come from eq. 1.
 // nut (owned and ghosts; -sph_sgs smagorinsky) adds rho0 nu_t to each particle's mu. sp: the support's pairs
-// (BuildSupportPairs), or the whole list when null.
+// (BuildSupportPairs), or the whole list when null. With c.wall_function the wall pairs' tangential part
+// takes the log law's wall viscosity (viscosity.cpp); nu_wall_max, when given, gets its largest value over
+// the owned particles (the molecular nu where all are in the viscous sublayer; 0 without wall pairs).
 PetscErrorCode ViscosityPredict(const Context &c, double dt, std::vector<double> &us, std::vector<double> &vs,
-                                const std::vector<double> *nut = nullptr, const SupportPairs *sp = nullptr);
+                                const std::vector<double> *nut = nullptr, const SupportPairs *sp = nullptr,
+                                double *nu_wall_max = nullptr);
 
 // -sph_sgs smagorinsky: nu_t = (cs dx)^2 |S| of the owned fluid particles from the velocities u, v (owned and
 // ghosts); zero elsewhere. sp: the support's pairs (BuildSupportPairs), or the whole list when null.

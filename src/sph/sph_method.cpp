@@ -25,6 +25,8 @@
 #include <cstdio>
 #include <set>
 #include <unordered_map>
+#include <tuple>
+#include <utility>
 
 namespace dcflow {
 
@@ -37,6 +39,7 @@ const char *const grad_names[] = {"difference", "colagrossi", "symmetric"}; // -
 const char *const buoyancy_names[] = {"reduced", "full", "stratified"};
 const char *const negp_names[] = {"keep", "clip"}; // -sph_negative_pressure
 const char *const sgs_names[] = {"none", "smagorinsky"};
+const char *const wallfn_names[] = {"none", "loglaw"};
 const char *const wall_names[] = {"neumann", "dummy"}; // -sph_wall_pressure (index 0 = neumann)
 const char *const pair_names[] = {"paper", "mean"};    // -sph_pair_density
 
@@ -83,6 +86,8 @@ private:
   // viscous dt bound).
   std::vector<double> nut_;
   double nut_max_ = 0;
+  PetscInt wallfn_ = 0;    // -sph_wall_function: none, loglaw
+  double nu_wall_max_ = 0; // its largest wall viscosity at the last step (the viscous step bound)
   double ex_ = 0, ey_ = 0, h_ = 0;
   PetscInt nx_ = 0, ny_ = 0; // the lattice: particle columns and rows in the box
   PetscInt n_fluid_ = 0, n_wall_ = 0;
@@ -287,6 +292,13 @@ PetscErrorCode SphMethod::SetFromOptions() {
                         "(eddy viscosity (Cs dx)^2 |S| from the SPH velocity gradient, added to the Morris "
                         "term; Gotoh, Shibahara & Sakai 2001)",
                         "", sgs_names, 2, sgs_names[sgs_], &sgs_, NULL));
+  PetscCall(PetscOptionsEList("-sph_wall_function",
+                              "Shear of a no-slip wall: none (the viscous term's no-slip mirror, the "
+                              "paper's), loglaw (the smooth-wall "
+                              "log law u / u_tau = ln(E y+) / kappa, kappa 0.41, E 9.8, at each particle's "
+                              "wall distance, for spacings "
+                              "too coarse for the viscous sublayer; Launder & Spalding 1974)",
+                              "", wallfn_names, 2, wallfn_names[wallfn_], &wallfn_, NULL));
   PetscCall(PetscOptionsReal(
       "-sph_density_contrast",
       "The paper's device for a small density difference (Ghasemi et al. 2010, section 5-1): the method runs "
@@ -422,6 +434,15 @@ PetscErrorCode SphMethod::SetUp(const Scene &scene_in) {
       sgs_ == 0 || viscosity_,
       "option -sph_sgs %s: a sub-particle-scale model needs effect viscosity in -effects (-effects %s)",
       sgs_names[sgs_], scene.effects.Joined().c_str());
+  DcCheckInput(
+      wallfn_ == 0 || viscosity_,
+      "option -sph_wall_function %s: a wall function needs effect viscosity in -effects (-effects %s)",
+      wallfn_names[wallfn_], scene.effects.Joined().c_str());
+  DcCheckInput(wallfn_ == 0 || scene.bc[Left] == Bc::Wall || scene.bc[Right] == Bc::Wall ||
+                   scene.bc[Bottom] == Bc::Wall || scene.bc[Top] == Bc::Wall,
+               "option -sph_wall_function %s: the scene has no no-slip wall (-bc_* wall)",
+               wallfn_names[wallfn_]);
+  ctx_.wall_function = wallfn_ == 1;
   free_surface_ = scene.Void() || scene.bc[Top] == Bc::Open;
   surface_tension_ = scene.effects.Has("surface_tension");
   DcCheckInput(!surface_tension_ || !scene.Void(),
@@ -682,7 +703,8 @@ PetscErrorCode SphMethod::StableDt(DtLimit *lim) {
     lim->Min(0.25 * std::sqrt(rho_m * h_ * h_ * h_ / (2 * M_PI * scene_->sigma)), "capillary");
   }
   if (viscosity_) {
-    const double nu = std::max(scene_->dense.nu, scene_->Void() ? 0.0 : scene_->ambient.nu) + nut_max_;
+    const double nu = std::max(
+        std::max(scene_->dense.nu, scene_->Void() ? 0.0 : scene_->ambient.nu) + nut_max_, nu_wall_max_);
     if (nu > 0) lim->Min(0.125 * h_ * h_ / nu, "viscous");
   }
   dt_stable_ = lim->dt < PETSC_MAX_REAL ? lim->dt : 0.1 * h_; // -sph_residual_time auto under a fixed -dt
@@ -738,6 +760,7 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
     }
     if (gravity_ || ctx_.gx != 0) PetscCall(GravityPredict(ctx_, dt, us_, vs_));
     if (viscosity_) {
+      double nuw = 0;
       PetscCall(P_.Refresh(us_, vs_));
       if (sgs_ == 1) { // the eddy viscosity from the velocities at step n, added to mu for this step
         PetscLogEvent ev;
@@ -751,9 +774,10 @@ PetscErrorCode SphMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
         for (PetscInt a = 0; a < n; ++a) loc = std::max(loc, nut_[a]);
         PetscCallMPI(MPI_Allreduce(&loc, &nut_max_, 1, MPI_DOUBLE, MPI_MAX, P_.comm));
         PetscCall(PetscLogEventEnd(ev, 0, 0, 0, 0));
-        PetscCall(ViscosityPredict(ctx_, dt, us_, vs_, &nut_, &sp_));
+        PetscCall(ViscosityPredict(ctx_, dt, us_, vs_, &nut_, &sp_, wallfn_ ? &nuw : nullptr));
       } else
-        PetscCall(ViscosityPredict(ctx_, dt, us_, vs_));
+        PetscCall(ViscosityPredict(ctx_, dt, us_, vs_, nullptr, nullptr, wallfn_ ? &nuw : nullptr));
+      if (wallfn_) PetscCallMPI(MPI_Allreduce(&nuw, &nu_wall_max_, 1, MPI_DOUBLE, MPI_MAX, P_.comm));
     }
     if (surface_tension_) PetscCall(SurfaceTensionPredict(ctx_, scene_->sigma, dt, us_, vs_, st_));
     for (PetscInt a = 0; a < n; ++a) xs_[a] = P_.x[a] + dt * us_[a], ys_[a] = P_.y[a] + dt * vs_[a];
@@ -1307,6 +1331,10 @@ PetscErrorCode SphMethod::Checkpoint(PetscViewer h5) {
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_rebuilds", PETSC_INT, &rebuilds_));
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_wall_crossings", PETSC_INT, &crossings_));
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_density_contrast", PETSC_REAL, &contrast_));
+  // The last step's eddy and wall viscosities, which bound the next step (viscous): without them a restarted
+  // run's first step could take a larger dt than the unbroken run's.
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_nut_max", PETSC_REAL, &nut_max_));
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_wall_nu_max", PETSC_REAL, &nu_wall_max_));
   // The run's counters (summary.json), so that a restarted run reports the whole run's.
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_skin_exceeded", PETSC_INT, &skin_exceeded_));
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_nbr_missed", PETSC_INT, &missed_));
@@ -1344,6 +1372,13 @@ PetscErrorCode SphMethod::Restart(PetscViewer h5) {
                  "option -restart: the checkpoint ran -sph_density_contrast %.6g, this run %.6g (the fluids "
                  "would change mid-run)",
                  k, (double)contrast_);
+  }
+  // Each only when this run computes it too (else a stale value would bound every step); checkpoints from
+  // before them carry none (the restarted run's first step then without them).
+  for (auto [name, val, on] : {std::tuple{"sph_nut_max", &nut_max_, sgs_ == 1},
+                               std::tuple{"sph_wall_nu_max", &nu_wall_max_, wallfn_ == 1}}) {
+    PetscCall(PetscViewerHDF5HasAttribute(h5, "/", name, &has));
+    if (has && on) PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", name, PETSC_REAL, NULL, val));
   }
   // The counters; checkpoints from before them carry none (the restarted run then counts from 0).
   PetscCall(PetscViewerHDF5HasAttribute(h5, "/", "sph_skin_exceeded", &has));
@@ -1416,6 +1451,8 @@ void SphMethod::Describe(Json *j) const {
         .Num("sph_dense_rho", scene_->dense.rho)
         .Num("sph_gravity", scene_->gravity);
   if (sgs_ == 1) j->Num("sph_sgs_cs", sgs_cs_).Num("sph_sgs_nut_max", nut_max_);
+  j->Str("sph_wall_function", wallfn_names[wallfn_]);
+  if (wallfn_) j->Num("sph_wall_nu_max", nu_wall_max_);
   j->Num("sph_shift", shift_)
       .Int("sph_search_every", search_every_)
       .Num("sph_skin", skin_)

@@ -10,6 +10,18 @@
 // The default cap 6 binds nowhere on the lattice of three layers (0.06 % there); the floor d_a >= 0.1 dx
 // keeps a particle that nears the wall from an unbounded factor. A slip wall exerts no shear (its particles
 // are left out of this sum). Stable for dt <= 0.125 h^2 / nu (the dt rule).
+//
+// -sph_wall_function loglaw: the wall's shear from the smooth-wall log law instead of the resolved no-slip
+// profile, for spacings too coarse for the viscous sublayer (a dam-break surge at dx = 2 mm has its first
+// particle at y+ ~ 100). The mirror above makes a wall pair's stress that of a linear profile from the wall
+// line to the particle, mu U / y (U the tangential speed, y the wall distance); the tangential part of the
+// wall pairs instead takes the viscosity nu_w = u_tau^2 y / U, with u_tau from U / u_tau = ln(E y u_tau /
+// nu) / kappa (kappa = 0.41, E = 9.8; Launder & Spalding 1974), so that stress is the log law's rho u_tau^2.
+// It is nu (y+ kappa / ln(E y+)), the wall viscosity of OpenFOAM's nutUWallFunction, and nu itself in the
+// viscous sublayer (y+ <= 11.53, where u+ = y+ and the log law meet). It replaces the particle's mu in the
+// tangential part, the SGS model's nu_t included: the law is the wall's whole shear, as nutUWallFunction
+// replaces nu_t on a wall face (the model's nu_t there, from the mirror's gradient U / y, is ~60 nu in a
+// dam-break surge at dx = 2 mm, ten times the law's). The wall-normal part keeps the mirror and mu.
 #include "common/log.hpp"
 #include "sph/forces.hpp"
 #include <algorithm>
@@ -32,6 +44,21 @@ double WallDistance(const Scene &s, int side, double x, double y) {
   }
 }
 
+// The log law's wall viscosity u_tau^2 y / U for the tangential speed U at the wall distance y (nu in the
+// viscous sublayer): Newton on g(u) = u ln(E y u / nu) - kappa U from the sublayer's u_tau = sqrt(nu U / y),
+// which lies left of the root (g convex and increasing there), so the iterates converge from the right.
+double LogLawViscosity(double U, double y, double nu) {
+  constexpr double kappa = 0.41, E = 9.8, yplus_lam = 11.53;
+  if (!(nu > 0) || U * y <= yplus_lam * yplus_lam * nu) return nu; // y+^2 = U y / nu in the sublayer
+  double ut = std::sqrt(nu * U / y);
+  for (int it = 0; it < 50; ++it) {
+    const double l = std::log(E * y * ut / nu), step = (ut * l - kappa * U) / (l + 1);
+    ut -= step;
+    if (std::fabs(step) <= 1e-13 * ut) break;
+  }
+  return ut * ut * y / U;
+}
+
 // u_a - u_b for a wall neighbour b of fluid particle a: a no-slip wall particle carries Morris et al.'s
 // mirror u_b = (1 - beta) u_a, so u_a - u_b = beta u_a. False for a slip wall (no shear).
 inline bool WallRelativeVelocity(const Context &c, PetscInt a, PetscInt b, const std::vector<double> &u,
@@ -51,15 +78,18 @@ inline bool WallRelativeVelocity(const Context &c, PetscInt a, PetscInt b, const
 template <bool Sgs>
 void ViscousAcceleration(const Context &c, const std::vector<double> &us, const std::vector<double> &vs,
                          const double *nut, const SupportPairs *sp, std::vector<double> &ax,
-                         std::vector<double> &ay) {
+                         std::vector<double> &ay, double *nu_wall_max) {
   const Particles &P = *c.P;
   const NeighbourList &nl = *c.nl;
   const double support = c.kernel->Support();
   auto mu = [&](PetscInt q) { return Sgs ? c.mu[q] + c.rho0[q] * nut[q] : c.mu[q]; };
+  double nuw_max = 0;
   for (PetscInt a = 0; a < P.n_own; ++a) {
     if (P.kind[a] != FluidParticle) continue;
     const double mua = mu(a);
     double sx = 0, sy = 0;
+    // -sph_wall_function loglaw: the wall pairs' tangential viscosity over mua, per side (-1: not yet known).
+    double tscale[4] = {-1, -1, -1, -1};
     const int k0 = sp ? sp->off[a] : nl.offset[a], k1 = sp ? sp->off[a + 1] : nl.offset[a + 1];
     for (int k = k0; k < k1; ++k) {
       const int b = sp ? sp->b[k] : nl.index[k];
@@ -75,9 +105,20 @@ void ViscousAcceleration(const Context &c, const std::vector<double> &us, const 
       double uab, vab, mub;
       if (P.kind[b] == FluidParticle)
         uab = us[a] - us[b], vab = vs[a] - vs[b], mub = mu(b);
-      else if (WallRelativeVelocity(c, a, b, us, vs, &uab, &vab))
+      else if (WallRelativeVelocity(c, a, b, us, vs, &uab, &vab)) {
         mub = mua; // a wall particle carries a's viscosity
-      else
+        if (c.wall_function) {
+          const int side = (int)P.kind[b] - 1;
+          if (tscale[side] < 0) {
+            const bool horizontal = side == Bottom || side == Top; // the wall's tangent is x
+            const double y = std::max(WallDistance(*c.scene, side, P.x[a], P.y[a]), 0.1 * c.dx),
+                         nuw = LogLawViscosity(std::fabs(horizontal ? us[a] : vs[a]), y, c.mu[a] / c.rho0[a]);
+            tscale[side] = mua > 0 ? c.rho0[a] * nuw / mua : 0.0; // mua = 0: the pair exerts nothing
+            nuw_max = std::max(nuw_max, nuw);
+          }
+          (side == Bottom || side == Top ? uab : vab) *= tscale[side];
+        }
+      } else
         continue;
       const double f =
           c.mass[b] * (mua + mub) / (c.rho0[a] * c.rho0[b] * (r2 + c.eta2)) * (xab * gx + yab * gy);
@@ -85,6 +126,7 @@ void ViscousAcceleration(const Context &c, const std::vector<double> &us, const 
     }
     ax[a] = sx, ay[a] = sy;
   }
+  if (nu_wall_max) *nu_wall_max = nuw_max;
 }
 } // namespace
 
@@ -109,7 +151,7 @@ void BuildSupportPairs(const Context &c, SupportPairs *sp) {
 }
 
 PetscErrorCode ViscosityPredict(const Context &c, double dt, std::vector<double> &us, std::vector<double> &vs,
-                                const std::vector<double> *nut, const SupportPairs *sp) {
+                                const std::vector<double> *nut, const SupportPairs *sp, double *nu_wall_max) {
   PetscLogEvent ev;
   PetscFunctionBeginUser;
   PetscCall(LogEvent("Viscosity", &ev));
@@ -117,9 +159,9 @@ PetscErrorCode ViscosityPredict(const Context &c, double dt, std::vector<double>
   const PetscInt n = c.P->n_own;
   std::vector<double> ax(n, 0), ay(n, 0);
   if (nut)
-    ViscousAcceleration<true>(c, us, vs, nut->data(), sp, ax, ay);
+    ViscousAcceleration<true>(c, us, vs, nut->data(), sp, ax, ay, nu_wall_max);
   else
-    ViscousAcceleration<false>(c, us, vs, nullptr, sp, ax, ay);
+    ViscousAcceleration<false>(c, us, vs, nullptr, sp, ax, ay, nu_wall_max);
   for (PetscInt a = 0; a < n; ++a) us[a] += dt * ax[a], vs[a] += dt * ay[a];
   PetscCall(PetscLogEventEnd(ev, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);

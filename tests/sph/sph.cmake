@@ -191,6 +191,14 @@ dcflow_test(verification_sph_sgs_poiseuille "verification;mpi2" ${DCFLOW_PYTHON}
             -sph_sgs_cs 2 -gravity_x 0.4 -t_end 1 -output_every 0.5)
 cli_error(sph_sgs_cs_without_model 1 "option -sph_sgs_cs was not used" ${SPH_LOCK} -sph_sgs_cs 0.1)
 cli_error(sph_sgs_unknown 1 "Unknown option dynamic for -sph_sgs" ${SPH_LOCK} -sph_sgs dynamic)
+cli_error(sph_wall_function_unknown 1 "Unknown option spalding for -sph_wall_function" ${SPH_LOCK}
+          -sph_wall_function spalding)
+cli_error(sph_wall_function_inviscid 1 "option -sph_wall_function loglaw: a wall function needs effect viscosity"
+          -options_file ${CMAKE_CURRENT_BINARY_DIR}/inviscid.opts -options_file ${OPTS}/methods/sph.opts
+          -sph_wall_function loglaw)
+cli_error(sph_wall_function_no_wall 1 "option -sph_wall_function loglaw: the scene has no no-slip wall"
+          -options_file ${OPTS}/scenes/taylor_green.opts -options_file ${OPTS}/methods/sph.opts
+          -sph_wall_function loglaw)
 cli_error(sph_surface_tension_void 1 "option -effects surface_tension: method sph takes the capillary force"
           ${SPH_DAM} -effects gravity,viscosity,interface,surface_tension -surface_tension_sigma 0.07)
 
@@ -242,6 +250,17 @@ dcflow_test(mpi2_sph_ppe_icc mpi2 ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${
 dcflow_test(restart_sph_n2 "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 2
             --steps 30 --rtol 0 --out ${CMAKE_CURRENT_BINARY_DIR}/restart_sph -- ${SPH_DAM} -sph_dx 0.004
             -sph_search_every 1)
+# With the SGS model at the viscous step bound (the Poiseuille flow of verification_sph_sgs_poiseuille, nu_t up
+# to 0.96 nu): the last step's eddy viscosity is in the checkpoint; without it the restarted run's first step
+# was larger (x 1.7e-3 apart, relative, after 40 steps).
+dcflow_test(restart_sph_sgs "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 2
+            --steps 40 --rtol 0 --out ${CMAKE_CURRENT_BINARY_DIR}/restart_sph_sgs -- ${SPH_POIS} -sph_sgs smagorinsky
+            -sph_sgs_cs 2 -gravity_x 0.4 -sph_search_every 1)
+# The dam break with the SGS model and the log-law wall function restarts bit for bit too (its viscous bound does
+# not bind there: this checks the wall function's path, not the checkpointed wall viscosity).
+dcflow_test(restart_sph_wall_function "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLOW} --mpiexec
+            "${MPIRUN_STR}" -n 2 --steps 30 --rtol 0 --out ${CMAKE_CURRENT_BINARY_DIR}/restart_sph_wall_function --
+            ${SPH_DAM} -sph_dx 0.004 -sph_search_every 1 -sph_sgs smagorinsky -sph_wall_function loglaw)
 # The same with periodic ends (a Poiseuille start-up driven at 0.08 m/s^2: the fluid next to x = lx crosses it
 # within the 80 steps).
 dcflow_test(restart_sph_periodic "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}"
