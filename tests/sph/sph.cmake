@@ -174,6 +174,13 @@ dcflow_test(validation_dam_break_sph "validation;mpi2" ${DCFLOW_PYTHON}
 dcflow_test(validation_dam_break_sph_sgs "validation;mpi2" ${DCFLOW_PYTHON}
             ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_dam_break.py ${DCFLOW} "${MPIRUN_STR}"
             ${CMAKE_CURRENT_BINARY_DIR}/dam_sph_sgs -n 2 --max-error 0.06 -- ${SPH_DAM} -sph_dx 0.003 -sph_sgs smagorinsky)
+# The same laminar run with the log-law wall function (-sph_wall_function loglaw): the bed's shear at y+ ~ 100,
+# which the resolved no-slip puts 6 times too low, slows the surge: 6.02 % on 2 ranks (1 rank 6.15 %; to t = 0.37 s
+# 5.98 % over 17 points; 2026-12-14) against 8.47 % without it, which fails the bound.
+dcflow_test(validation_dam_break_sph_wall_function "validation;mpi2" ${DCFLOW_PYTHON}
+            ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_dam_break.py ${DCFLOW} "${MPIRUN_STR}"
+            ${CMAKE_CURRENT_BINARY_DIR}/dam_sph_wall_function -n 2 --max-error 0.07 -- ${SPH_DAM} -sph_dx 0.002
+            -sph_wall_function loglaw)
 # The cheapest ISPH of the DFSPH comparison (bench/README.md: the dam break at 20 000 particles 1.45-1.86x DFSPH's
 # CPU time on one core): Courant 0.4 with the least skin it needs (1.3), the SGS model, CG + ICC stopped at 1e-4
 # (solvers/ppe_icc_rtol4.opts), at the paper's ~5 000 particles (dx 2 mm), t = 0.25 s: 5.57 % (skin 1.5: 5.55 %,
