@@ -23,7 +23,9 @@ pair-mean default differs from it by the ratio's 0.7 %).
 The explicit run is resumable: it runs in segments bench/work/lock_explicit[_TAG]/explicit/seg00, seg01, ... with a
 checkpoint every simulated second; stop it with Ctrl-C or SIGTERM (it writes a checkpoint and exits) and run the
 same command again to continue from the newest checkpoint. --seed adopts run folders made by hand with the same
-options (each continuing the one before by -restart) as the first segments; their options are checked.
+options (each continuing the one before by -restart) as the first segments; their options are checked, except the
+end time: a seed that ended earlier than --t-end (a shorter run of the same set, e.g. --tag paper_t5) is continued
+from its final checkpoint, so a longer run need not repeat the steps of a shorter one.
 
 Errors: the mean relative error of the nose history against the LES for t > 1 s (accuracy_cost.py's measure), the
 Froude number from the nose's slope over t/t0 in [2, end]. Wall time: the assembled and LES runs' own; the explicit
@@ -67,7 +69,9 @@ else:  # sph_paper.opts sets the PPE, its sweeps, dt, the coupling, buoyancy, sh
 nx, ny = a.les.split("x")
 LES = SCENE + ["-options_file", f"{OPT}/methods/les.opts", "-les_nx", nx, "-les_ny", ny]
 # Options that may differ between the segments of one run (where it writes, what it continues from).
-PER_SEGMENT = {"-output_dir", "-restart", "-log_view", "-checkpoint_every", "-diagnostics_every", "-output_every"}
+# -t_end: a segment may end before --t-end (a seed from a shorter run); the run goes on until one reaches --t-end.
+PER_SEGMENT = {"-output_dir", "-restart", "-log_view", "-checkpoint_every", "-diagnostics_every", "-output_every",
+               "-t_end"}
 
 
 def summary(d):
@@ -112,6 +116,8 @@ def check_seed(d, k):
             sys.exit(f"bench: --seed {d}: option {key} missing (the explicit run sets it)")
     if k > 0 and not theirs.get("-restart"):
         sys.exit(f"bench: --seed {d}: a later segment must continue the one before (-restart)")
+    if float(s["t"]) > float(a.t_end) + 1e-9:
+        sys.exit(f"bench: --seed {d}: it reached t = {s['t']}, past --t-end {a.t_end}")
 
 
 def segments():
@@ -132,7 +138,7 @@ if not a.analyse_only:
         segs = segments()
         last = segs[-1] if segs else None
         s = summary(last) if last else None
-        if s and s["exit_status"] == 0:
+        if s and s["exit_status"] == 0 and float(s["t"]) >= float(a.t_end) - 1e-9:
             break
         # The newest checkpoint: of the last segment, else of the one before (a segment killed before writing one).
         ck = next((os.path.join(d, "checkpoint.h5") for d in reversed(segs)
