@@ -135,6 +135,7 @@ private:
   MPI_Comm comm_ = PETSC_COMM_WORLD;
   PetscMPIInt rank_ = 0, size_ = 1;
   PetscInt step_ = 0, ppe_its_ = 0, snap_index_ = 0, retries_ = 0;
+  PetscInt row_step_ = -1; // the step of the last diagnostics row (a stop writes its own if it is not)
   PetscReal t_ = 0, dt_ = 0, cfl_ = 0, wall_offset_ = 0;
   PetscReal ckpt_t_ = -1; // the time of the last checkpoint.h5 this run wrote (or restarted in place from)
   double wall0_ = 0;
@@ -213,6 +214,7 @@ PetscErrorCode Run::OpenCsv(bool restarted) {
 
 PetscErrorCode Run::Row() {
   PetscFunctionBeginUser;
+  row_step_ = step_;
   if (!rank_) {
     std::fprintf(csv_, "%lld,%.10g,%.8g,%.6g,%.8g,%.12g,%.10g,%lld,%.6g,%.5g,%.8g", (long long)step_,
                  (double)t_, scene_.t0 > 0 ? (double)(t_ / scene_.t0) : 0.0, (double)dt_,
@@ -473,7 +475,9 @@ PetscErrorCode Run::Main(int *exit_code) {
 
   PetscCall(MakeDir(comm_, opt_.output_dir));
   PetscCall(OpenCsv(restarted));
-  if (!rank_) { // a collapsed state of an earlier run in this folder is not this run's
+  if (restarted) row_step_ = step_; // its row is among those kept
+  // A collapsed state of an earlier run in this folder is not this run's.
+  if (!rank_) {
     std::error_code ec;
     std::filesystem::remove(Path("collapsed.h5"), ec);
   }
@@ -510,6 +514,7 @@ PetscErrorCode Run::Main(int *exit_code) {
     int sig = g_signal, gsig = 0;
     PetscCallMPI(MPI_Allreduce(&sig, &gsig, 1, MPI_INT, MPI_MAX, comm_));
     if (gsig) {
+      if (row_step_ != step_) PetscCall(Row()); // the checkpointed step in diagnostics.csv too
       PetscCall(CheckpointWrite());
       int code = gsig == SIGTERM ? EXIT_SIGTERM : EXIT_SIGINT;
       char msg[256];
@@ -520,6 +525,7 @@ PetscErrorCode Run::Main(int *exit_code) {
       PetscFunctionReturn(PETSC_SUCCESS);
     }
     if (opt_.max_steps > 0 && steps_this_run >= opt_.max_steps) {
+      if (row_step_ != step_) PetscCall(Row());
       PetscCall(CheckpointWrite());
       char msg[256];
       PetscCall(PetscSNPrintf(
@@ -544,7 +550,15 @@ PetscErrorCode Run::Main(int *exit_code) {
       }
     } else
       dt = lim.dt, dt_by_ = lim.by;
-    if (t_ + dt > scene_.t_end) dt = scene_.t_end - t_;
+    // The last steps to t_end: a remainder under two adaptive steps is taken in two equal halves, not as a
+    // full step and what is left, which can be any fraction of it (the ISPH's pressure removes the residual
+    // divergence over the step: the lock exchange's last step of 2e-4 s after 1.6e-2 s gave -690 Pa in the
+    // last snapshot, +-20 Pa in the others). A fixed -dt keeps its steps and ends on the remainder.
+    const PetscReal rest = scene_.t_end - t_;
+    if (dt >= rest)
+      dt = rest;
+    else if (opt_.dt_fixed <= 0 && 2 * dt > rest)
+      dt = 0.5 * rest, dt_by_ = "end";
     if (!(dt >= opt_.dt_min) && t_ + dt < scene_.t_end - eps) {
       PetscCall(PetscLogStagePop());
       char what[256];

@@ -409,3 +409,16 @@ dcflow_test(output_sph_run mpi2 ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MP
 dcflow_test(output_sph_xdmf unit ${DCTEST} xdmf ${CMAKE_CURRENT_BINARY_DIR}/output_sph)
 set_tests_properties(output_sph_run PROPERTIES FIXTURES_SETUP sph_output)
 set_tests_properties(output_sph_xdmf PROPERTIES FIXTURES_REQUIRED sph_output)
+# A run stopped by -max_steps writes the stopped step's row to diagnostics.csv beside its checkpoint (rows every 5 s
+# here, so only step 0 and the stop's): the last row is step 5. Before 2026-12-15 it was step 0 (the row came only
+# on the -diagnostics_every cadence), and check_ppe.py's one-step runs found no row once the step changed.
+dcflow_test(output_max_steps_row mpi2 ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 2 --exit 3
+            --out ${CMAKE_CURRENT_BINARY_DIR}/output_max_steps_row --expect diag.step.last=5,5 -- ${SPH_LOCK}
+            -sph_dx 0.02 -max_steps 5 -diagnostics_every 5)
+# The last steps to t_end are two halves of the remainder, not a full step and a sliver: the lock exchange at dx 1 cm
+# to t = 3.739 s ends on 2 x 7.99e-3 s after steps of 1.58e-2 s, p_max 35.6 Pa as in the steps before (36.4). Before
+# 2026-12-15 its last step was 2.06e-4 s, whose pressure removed the residual divergence over it: p_max 211 Pa
+# (src/common/driver.cpp). 238 steps, ~4 s.
+dcflow_test(stability_last_step stability ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 2
+            --out ${CMAKE_CURRENT_BINARY_DIR}/stability_last_step --expect diag.dt.last=5e-3,1
+            --expect diag.p_max.last=0,60 -- ${SPH_LOCK} -sph_dx 0.01 -t_end 3.739)
