@@ -1,9 +1,12 @@
 #!/usr/bin/python3
 """The internal seiche (scenes/internal_seiche.opts) at several resolutions of both methods: the period's error
-against linear theory (Lamb 1932, art. 231: T = 10.59 s), the damping of the swing, and the cost.
+against linear theory (Lamb 1932, art. 231: T = 10.59 s at saltwater), the damping of the swing, and the cost.
 
   bench/seiche_bench.py [--les 40x20,80x40,160x80] [--sph 0.005,0.0025] [--sph-buoyancy stratified,reduced]
-                        [--ranks 2] [--tag NAME] [-- extra dcflow options]
+                        [--sph-cfl 0.2] [--ranks 2] [--tag NAME] [-- extra dcflow options]
+
+--sph-cfl lists ISPH Courant numbers (the time-step error; each at every ISPH spacing and buoyancy). The extra
+options go last, e.g. another density ratio: -- -dense_rho 1000 -ambient_rho 100 -output_every 0.025 -t_end 2.
 
 Each run is tests/verification/check_seiche.py's (the same period measure, from the dense fluid's centre of mass).
 Writes bench/results/seiche[_TAG].csv, .md and .png (period error against core-seconds).
@@ -16,6 +19,7 @@ ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDe
 ap.add_argument("--les", default="40x20,80x40,160x80")
 ap.add_argument("--sph", default="0.005,0.0025")
 ap.add_argument("--sph-buoyancy", default="stratified,reduced")
+ap.add_argument("--sph-cfl", default="", help="ISPH Courant numbers, comma-separated (default: sph.opts's)")
 ap.add_argument("--ranks", type=int, default=2)
 ap.add_argument("--tag", default="")
 a, extra, argv = parse(ap)
@@ -28,44 +32,50 @@ python = "/usr/bin/python3"  # Debian's, with numpy and h5py
 configs = []
 for g in filter(None, a.les.split(",")):
     nx, ny = g.split("x")
-    configs.append(("les", g, "-", ["-method", "les", "-les_nx", nx, "-les_ny", ny]))
+    configs.append(("les", g, "-", "-", ["-method", "les", "-les_nx", nx, "-les_ny", ny]))
 for b in filter(None, a.sph_buoyancy.split(",")):
     for dx in filter(None, a.sph.split(",")):
         if b != "stratified" and dx != a.sph.split(",")[0]:
             continue  # the default buoyancy at the coarsest spacing only
-        configs.append(("sph", dx, b, ["-options_file", f"{root}/petsc_options/methods/sph.opts", "-sph_dx", dx,
-                                       "-sph_buoyancy", b]))
+        for c in a.sph_cfl.split(","):
+            configs.append(("sph", dx, b, c or "-", ["-options_file", f"{root}/petsc_options/methods/sph.opts",
+                                                     "-sph_dx", dx, "-sph_buoyancy", b] + (["-sph_cfl", c] if c else [])))
 rows = []
-for method, res, buoy, opts in configs:
-    out = os.path.join(work, f"seiche_{method}_{res}_{buoy}{a.tag}")
+for method, res, buoy, cfl, opts in configs:
+    out = os.path.join(work, f"seiche_{method}_{res}_{buoy}{'' if cfl == '-' else '_cfl' + cfl}{a.tag}")
     cmd = [python, check, DCFLOW, " ".join(MPIEXEC), out, "-n", str(a.ranks), "--tol", "1", "--"] + scene + opts + extra
     print("bench:", " ".join(cmd), flush=True)
     p = subprocess.run(cmd, capture_output=True, text=True, env=ENV)
     txt = p.stdout
     m = re.search(r"seiche period ([\d.]+) s, ([+-][\d.]+) %", txt)
     d = re.search(r"last period / the first: ([\d.]+)", txt)
+    th = re.search(r"linear theory T = ([\d.]+) s", txt)
     if p.returncode or not m:
         sys.exit(f"bench: {method} {res}: {txt[-800:]}")
     s = json.load(open(os.path.join(out, "summary.json")))
     size = s.get("cells") or s.get("particles")
-    rows.append({"method": method, "resolution": res, "buoyancy": buoy, "size": size, "steps": s["steps"],
-                 "wall_s": s["wall_s"], "core_s": s["wall_s"] * a.ranks, "period_s": float(m.group(1)),
+    rows.append({"method": method, "resolution": res, "buoyancy": buoy, "cfl": cfl, "size": size, "steps": s["steps"],
+                 "wall_s": s["wall_s"], "core_s": s["wall_s"] * a.ranks, "theory_s": float(th.group(1)),
+                 "period_s": float(m.group(1)),
                  "error_pct": float(m.group(2)), "swing_last_over_first": float(d.group(1)) if d else float("nan")})
-    print(f"  {method} {res} {buoy}: T {m.group(1)} s ({m.group(2)} %), swing ratio {rows[-1]['swing_last_over_first']}, "
+    print(f"  {method} {res} {buoy} cfl {cfl}: T {m.group(1)} s ({m.group(2)} %), swing ratio {rows[-1]['swing_last_over_first']}, "
           f"{s['wall_s']:.1f} s", flush=True)
 
 base = results_path("seiche", a.tag)
 machine = machine_line()
 header = [f"machine: {machine}; ranks {a.ranks}", "command: bench/seiche_bench.py " + " ".join(argv),
-          "period error against linear theory T = 10.59 s (Lamb 1932, art. 231); swing ratio: the last period's largest "
+          f"period error against linear theory T = {rows[0]['theory_s']} s (Lamb 1932, art. 231); swing ratio: the last period's largest "
           "centre-of-mass excursion over the first's (1 = undamped)"]
 write_csv(base + ".csv", rows, header)
 with open(base + ".md", "w") as f:
     f.write(f"Machine: {machine}; {a.ranks} ranks. `bench/seiche_bench.py {' '.join(argv)}`\n\n")
-    f.write("| method | resolution | buoyancy | cells / particles | steps | wall s | core-s | period s | error | swing last/first |\n")
-    f.write("|---|---|---|---|---|---|---|---|---|---|\n")
+    f.write(f"Linear theory (Lamb 1932, art. 231): T = {rows[0]['theory_s']} s.\n\n")
+    f.write("| method | resolution | buoyancy | Courant | cells / particles | steps | wall s | core-s | period s | error | "
+            "swing last/first |\n")
+    f.write("|---|---|---|---|---|---|---|---|---|---|---|\n")
     for r in rows:
-        f.write(f"| {r['method']} | {r['resolution']} | {r['buoyancy']} | {r['size']} | {r['steps']} | {r['wall_s']:.1f} | "
+        f.write(f"| {r['method']} | {r['resolution']} | {r['buoyancy']} | {r['cfl']} | {r['size']} | {r['steps']} | "
+                f"{r['wall_s']:.1f} | "
                 f"{r['core_s']:.1f} | {r['period_s']:.3f} | {r['error_pct']:+.2f} % | {r['swing_last_over_first']:.2f} |\n")
 import matplotlib  # noqa: E402
 matplotlib.use("Agg")
@@ -77,7 +87,8 @@ for method, mk in (("les", "o"), ("sph", "s")):
         ax.plot([r["core_s"] for r in rr], [abs(r["error_pct"]) for r in rr], mk + "-",
                 label=f"{method.upper()}" + ("" if buoy == "-" else f" ({buoy})"))
         for r in rr:
-            ax.annotate(r["resolution"], (r["core_s"], abs(r["error_pct"])), fontsize=7)
+            ax.annotate(r["resolution"] + ("" if r["cfl"] == "-" else f", C {r['cfl']}"),
+                        (r["core_s"], abs(r["error_pct"])), fontsize=7)
 ax.set_xscale("log")
 ax.set_xlabel("core-seconds")
 ax.set_ylabel("|period error| [%] vs linear theory")

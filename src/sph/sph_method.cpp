@@ -686,8 +686,16 @@ PetscErrorCode SphMethod::StableDt(DtLimit *lim) {
       loc[1] = std::max(loc[1], std::hypot(gravity_ ? GravityAcceleration(ctx_, a) : 0.0, ctx_.gx));
     }
   PetscCallMPI(MPI_Allreduce(loc, g, 2, MPI_DOUBLE, MPI_MAX, P_.comm));
-  // The speed of a gravity wave sqrt(g' H) bounds what the flow reaches within a step from rest.
-  const double wave = gravity_ ? std::sqrt(std::fabs(scene_->gprime) * scene_->H) : 0.0;
+  // The fastest gravity wave bounds what the flow reaches within a step from rest. Between two layers of
+  // depths h1 (rho_1, below) and h2 (rho_2) the long wave runs at c^2 = g (rho_1 - rho_2) / (rho_1 / h1 +
+  // rho_2 / h2) <= g H |rho_d - rho_a| / max(rho_d, rho_a): the heavy fluid's reduced gravity, not g' of the
+  // scales (on rho_a), which for water under air is 800 g and held the step ~30x below the water's own.
+  double wave = 0;
+  if (gravity_ && scene_->gprime != 0) { // two fluids, or one under void (g' = 0 otherwise)
+    const double rho_d = scene_->dense.rho, rho_a = scene_->Void() ? 0.0 : scene_->ambient.rho;
+    wave =
+        std::sqrt(std::fabs(scene_->gravity) * scene_->H * std::fabs(rho_d - rho_a) / std::max(rho_d, rho_a));
+  }
   const double speed = std::max(g[0], wave);
   if (speed > 0) lim->Min(cfl_ * h_ / speed, g[0] >= wave ? "cfl" : "wave");
   // A step must not carry a particle past half the skin, or the lists built at its start can miss pairs (at

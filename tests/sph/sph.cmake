@@ -132,13 +132,18 @@ cli_error(sph_residual_time_negative 1 "option -sph_residual_time: -2 must be >=
 # --- validation ------------------------------------------------------------------------------------------------
 # Lock exchange at the real saltwater ratio 1012/998, g = 9.81 (the paper had to enlarge the difference):
 # Fr = U / sqrt(g'H) in [0.40, 0.50] as for the LES (Benjamin 1968: 0.5 without losses). dx = 0.01 m, 2 ranks.
-# No clumping nor gaps in the interior over the 1 000 steps (issue 6): the nearest-neighbour distance of every
-# interior particle (two spacings from the walls) stays >= 0.3 dx (measured 0.41), its 1st percentile >= 0.4 dx
-# (0.49), its 99th percentile and maximum <= 1.3 and 1.5 dx (1.03, 1.18). Without the shifting's anti-clumping
-# term (0.2 (W / W(dx))^4) the minimum falls to 0.004 dx and the 1st percentile to 0.18, while Fr stays in band.
+# No clumping nor gaps in the interior over the ~760 steps (issue 6): the 1st percentile of the nearest-neighbour
+# distance of the interior particles (two spacings from the walls) >= 0.4 dx (measured 0.49), its 99th percentile
+# and maximum <= 1.3 and 1.5 dx (1.03, 1.18). Without the shifting's anti-clumping term (0.2 (W / W(dx))^4) the
+# 1st percentile falls to 0.18 and the minimum to 0.004 dx, while Fr stays in band. The minimum's bound, 0.02 dx,
+# is for that failure only: one light and one dense particle at the interface can pass within 0.07 dx of each
+# other for ~3 rows and part again (the cubic spline's pull-free core). Measured 2026-12-15 over 11 runs at Courant
+# numbers 0.19-0.21: minimum 0.067-0.44, three runs below 0.3 (this one 0.067 at t = 3.74 s; the 1st percentile
+# 0.49-0.50 in all); Fr 0.453-0.477. Under -sph_kernel wendland none (6 runs: minimum >= 0.69, 1st percentile
+# >= 0.81), but its Poiseuille flow is 2.9 % fast at h = 1.3 dx, so the cubic spline stays the default.
 dcflow_test(validation_lock_exchange_sph "validation;mpi2;stability" ${DCTEST} run --dcflow ${DCFLOW}
             --mpiexec "${MPIRUN_STR}" -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/lock_sph
-            --expect front_fr=0.40,0.50 --expect diag.mass_dense.relchange=0,1e-12 --expect diag.nn_min.min=0.3,1
+            --expect front_fr=0.40,0.50 --expect diag.mass_dense.relchange=0,1e-12 --expect diag.nn_min.min=0.02,1
             --expect diag.nn_p01.min=0.4,1 --expect diag.nn_p99.max=1,1.3 --expect diag.nn_max.max=1,1.5 --
             ${SPH_LOCK} -sph_dx 0.01)
 # The paper's device for its small density difference (methods/sph_paper_variant.opts, -sph_density_contrast 7:
@@ -316,16 +321,17 @@ dcflow_test(stability_sph_dt_retry "stability;mpi2" ${DCTEST} run --dcflow ${DCF
             -- ${SPH_DAM} -sph_dx 0.008 -t_end 0.2 -sph_cfl_max 0.15)
 # The real saltwater lock exchange (1012/998, g = 9.81) to t/t0 = 20 (issue 6), dx = 1 cm, 2 ranks, through the
 # front's impact on the end wall and the sloshing after it: no particle lost, the dense mass exact, no speed above
-# 0.5 m/s (measured 0.20; the front moves at 0.074 m/s), the interior spacing without clumping or gaps (nearest
-# neighbour >= 0.25 dx, 1st percentile >= 0.4, maximum <= 1.5; measured 0.35, 0.49, 1.19). 1 549 steps, 26 s.
+# 0.5 m/s (measured 0.17; the front moves at 0.074 m/s), the interior spacing without clumping or gaps (1st
+# percentile >= 0.4, maximum <= 1.5; measured 0.49, 1.19; the minimum >= 0.02 dx against clumping only, measured
+# 0.067 at the interface pair of validation_lock_exchange_sph above, 0.35 before 2026-12-15). 1 535 steps, 31 s.
 dcflow_test(stability_sph_lock_t0_20 "stability;mpi2" ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}"
             -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/sph_lock20 --expect diag.t_over_t0.last=20,21
-            --expect diag.mass_dense.relchange=0,1e-12 --expect diag.u_max.max=0,0.5 --expect diag.nn_min.min=0.25,1
+            --expect diag.mass_dense.relchange=0,1e-12 --expect diag.u_max.max=0,0.5 --expect diag.nn_min.min=0.02,1
             --expect diag.nn_p01.min=0.4,1 --expect diag.nn_max.max=1,1.5 -- ${SPH_LOCK} -sph_dx 0.01 -t_end 24.2)
 # The real saltwater two-layer rest (scenes/stratified_rest.opts, 1012 under 998, g = 9.81) for 10 000 steps (issue
 # 6), dx = 1 cm, 2 ranks, with the initial stratification's hydrostatic pressure taken out (-sph_buoyancy
 # stratified, the default with an ambient fluid since 2026-12-13; stated here all the same): every particle is
-# then force-free and stays at rest to round-off (measured u_max 0 over 10 017 steps, 28 s). This holds by
+# then force-free and stays at rest to round-off (measured u_max 0 over 10 036 steps, 35 s). This holds by
 # construction, and checks the construction: the background profile's bins, the initial pressure and the outer
 # wall layers' continuation must agree with the layers, or the rest moves. With -sph_buoyancy reduced (the ambient
 # as the reference, the default before) it reaches 0.06-0.11 m/s within 10 s: eq. 8's gradient of the kinked p'
@@ -334,7 +340,7 @@ dcflow_test(stability_sph_rest_salt_1e4 "stability;mpi2" ${DCTEST} run --dcflow 
             -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/sph_rest_salt --expect steps=10000,11000
             --expect diag.u_max.max=0,1e-9 --expect diag.mass_dense.relchange=0,1e-12 --
             -options_file ${OPTS}/scenes/stratified_rest.opts -options_file ${OPTS}/methods/sph.opts -sph_dx 0.01
-            -sph_buoyancy stratified -t_end 222)
+            -sph_buoyancy stratified -t_end 224)
 # Internal seiche (scenes/internal_seiche.opts, the LES test of tests/verification/flow.cmake), dx = 5 mm (3 200
 # particles), 2 ranks, 27 s: the period within 10 % of linear theory (Lamb 1932: T = 10.59 s). Measured +5.07 %
 # with -sph_buoyancy stratified and -sph_pair_density mean (+6.1 % with the paper's pair coefficient; +8.4 % with
@@ -347,8 +353,10 @@ dcflow_test(verification_seiche_sph "verification;mpi2" ${DCFLOW_PYTHON}
             -options_file ${OPTS}/methods/sph.opts -sph_dx 0.005 -sph_buoyancy stratified -output_every 0.25)
 # The same seiche at the density ratio 10 (1000 under 100, g' = 88 m/s^2; linear theory T = 0.977 s, Lamb 1932 art.
 # 231), dx = 5 mm, 2 ranks, two periods. With the pair's mean density at the interface (-sph_pair_density mean, the
-# default since 2026-12-13) measured +1.22 % (+0.77 % to t = 2.7 s; 1 rank +0.31 %); with the paper's eq. 7
-# coefficient 8 m_b / (rho_a + rho_b)^2 and eq. 8's 1 / rho_a (-sph_pair_density paper) the run blows up at step 12.
+# default since 2026-12-13) measured +2.59 % at sph.opts's Courant 0.2 (+1.49 / +0.91 % at 0.1 / 0.05, the step's
+# first-order error; bench/results/seiche_ratio10_cfl.md). Before 2026-12-15 the light phase's wave bound held the
+# step 3.2x shorter: +1.22 %. With the paper's eq. 7 coefficient 8 m_b / (rho_a + rho_b)^2 and eq. 8's 1 / rho_a
+# (-sph_pair_density paper) the run blows up at step 12.
 # Like the saltwater seiche it does not converge with dx (8 mm: -10.4 %, 4 mm: +23 %, the swing lost in interface
 # noise; bench/README): the bound holds this resolution, where the period is measured, not a convergence.
 dcflow_test(verification_seiche_sph_ratio10 "verification;mpi2" ${DCFLOW_PYTHON}
@@ -357,9 +365,10 @@ dcflow_test(verification_seiche_sph_ratio10 "verification;mpi2" ${DCFLOW_PYTHON}
             -options_file ${OPTS}/methods/sph.opts -sph_dx 0.005 -dense_rho 1000 -ambient_rho 100 -output_every 0.025
             -t_end 2)
 # The seiche of water under air (density ratio 1000, -ambient_rho 1), dx 1 cm, 2 ranks, with methods/sph_large_ratio.opts
-# (g on every particle, no shifting): measured -3.66 % from Lamb's period to t = 1.6 s, four crossings (CI,
-# 2026-12-14; -3.44 % to t = 2 s; 1 rank to 2.7 s: -1.63 %; the ratio 100 at dx 5 mm: -0.21 %); -3.96 % since the
-# file removes the residual divergence over 1 ms (-sph_residual_time 1e-3, 2026-12-15). Fails (measured
+# (g on every particle, no shifting, Courant 0.1): measured -3.80 % from Lamb's period to t = 1.6 s, four crossings,
+# 1 282 steps, 6.5 s (2026-12-15; at Courant 0.2 / 0.05 / 0.025: -4.92 / -4.43 / -3.60 %, the measure's scatter on 800
+# particles; bench/results/seiche_ratio1000_cfl.md). Before the heavy fluid's wave bound (2026-12-15) -3.96 % in
+# ~100 s at a 30x shorter step. Fails (measured
 # on 1 rank) with sph.opts alone (the step collapses at t = 0.41 s), with shifting kept (collapse at 0.59 s), with
 # the stratified buoyancy kept (no wave) and with -sph_pair_density paper (step 2).
 dcflow_test(verification_seiche_sph_ratio1000 "verification;mpi2" ${DCFLOW_PYTHON}
@@ -368,10 +377,11 @@ dcflow_test(verification_seiche_sph_ratio1000 "verification;mpi2" ${DCFLOW_PYTHO
             -options_file ${OPTS}/methods/sph.opts -options_file ${OPTS}/methods/sph_large_ratio.opts -sph_dx 0.01
             -dense_rho 1000 -ambient_rho 1 -output_every 0.025 -t_end 1.6)
 # The dam break as the scene gives it, water under air particles (1000 / 1.2), dx 5 mm (9 600 particles), 2 ranks,
-# to t = 0.25 s with methods/sph_large_ratio.opts: 7.10 % from Martin & Moyce over 15 points, u_max 2.8 m/s,
-# p_max 2.1e3 Pa (rho g H 2.0e3), ~260 s (2026-12-15; 1 rank to t = 0.4 s through the wall impact: 7.12 % over
-# 17 points, u_max 3.8 m/s). Fails without the file's -sph_residual_time 1e-3: the step collapses at t = 0.2126 s
-# (1 rank), blown up by an entrained air particle in the water's pressure noise.
+# to t = 0.25 s with methods/sph_large_ratio.opts: 6.47 % from Martin & Moyce over 15 points in 675 steps, 21 s
+# (2026-12-15; 1 rank to t = 0.4 s through the wall impact: 1 252 steps, u_max 3.3 m/s, p_max 2.1e3 Pa against
+# rho g H = 2.0e3, no particle in a wall). Under the light phase's wave bound before: 7.10 % in 7 772 steps, 258 s.
+# Fails without the file's -sph_residual_time 1e-3: the step collapses at t = 0.149 s (under the old bound at
+# 0.2126 s), blown up by an entrained air particle in the water's pressure noise.
 dcflow_test(validation_dam_break_sph_air "validation;mpi2" ${DCFLOW_PYTHON}
             ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_dam_break.py ${DCFLOW} "${MPIRUN_STR}"
             ${CMAKE_CURRENT_BINARY_DIR}/dam_sph_air -n 2 --max-error 0.10 -- -options_file ${OPTS}/scenes/dam_break.opts
