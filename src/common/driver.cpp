@@ -555,9 +555,10 @@ PetscErrorCode Run::Main(int *exit_code) {
     // divergence over the step: the lock exchange's last step of 2e-4 s after 1.6e-2 s gave -690 Pa in the
     // last snapshot, +-20 Pa in the others). A fixed -dt keeps its steps and ends on the remainder.
     const PetscReal rest = scene_.t_end - t_;
-    if (dt >= rest)
+    if (dt >= rest) {
+      if (dt > rest && opt_.dt_fixed <= 0) dt_by_ = "end";
       dt = rest;
-    else if (opt_.dt_fixed <= 0 && 2 * dt > rest)
+    } else if (opt_.dt_fixed <= 0 && 2 * dt > rest)
       dt = 0.5 * rest, dt_by_ = "end";
     if (!(dt >= opt_.dt_min) && t_ + dt < scene_.t_end - eps) {
       PetscCall(PetscLogStagePop());

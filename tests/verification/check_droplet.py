@@ -30,9 +30,10 @@ Checks per case (each counted):
       Measured 0.28 of that bar at N = 32 and N = 64; 4.36e-5 at t = 5 and 4.38e-5 at t = 20 (N = 32), so the
       time difference does not matter here.
   (d) the run reaches t = T with exit 0, and the capillary step limit sets dt: every monitor line after step 0
-      names "(capillary)", and every step but the last (shortened to land on T) has dt within 1e-5 (the CSV's 6
-      digits) of 0.35 sqrt((rho_d + rho_a) h^3 / (4 pi sigma)), the limit documented in surface_tension.cpp (0.35 of
-      Brackbill, Kothe & Zemach 1992, eq. 61).
+      names "(capillary)" (or "(end)": the last two steps), and every step but the last two (the
+      remainder to T in two halves, src/common/driver.cpp) has dt within 1e-5 (the CSV's 6 digits) of
+      0.35 sqrt((rho_d + rho_a) h^3 / (4 pi sigma)), the limit documented in surface_tension.cpp (0.35 of
+      Brackbill, Kothe & Zemach 1992, eq. 61); the last two are below it.
 Prints "N passed, M failed"; exits 1 on any failure.
 """
 import argparse, csv, json, math, os, shlex, shutil, subprocess, sys, time
@@ -161,15 +162,18 @@ def main():
         # (d) The capillary limit sets the step.
         h = min(lx / n, ly / n)
         lim = 0.35 * math.sqrt((rd + ra) * h**3 / (4 * math.pi * sigma))
-        dts = d["dt"][1:-1]
+        dts = d["dt"][1:-2]
         off = float(np.abs(dts / lim - 1).max()) if len(dts) else math.inf
-        check(off <= DT_RTOL and d["dt"][-1] <= lim * (1 + DT_RTOL),
-              f"(d) dt = {dts.min():.6g} .. {dts.max():.6g} on every step but the last ({d['dt'][-1]:.6g}), "
+        check(off <= DT_RTOL and max(d["dt"][-2:]) <= lim * (1 + DT_RTOL),
+              f"(d) dt = {dts.min():.6g} .. {dts.max():.6g} on every step but the last two ({d['dt'][-2]:.6g}, "
+              f"{d['dt'][-1]:.6g}), "
               f"capillary limit 0.35 sqrt((rho_d + rho_a) h^3 / (4 pi sigma)) = {lim:.6g}: max |dt/limit - 1| "
               f"{off:.1e} <= {DT_RTOL:g}")
         mon = [ln for ln in p.stdout.splitlines() if ln.startswith("step") and not ln.startswith("step      0 ")]
         named = sum("(capillary)" in ln for ln in mon)
-        check(len(mon) > 0 and named == len(mon), f"(d) {named} of {len(mon)} monitor lines say (capillary)")
+        end = sum("(end)" in ln for ln in mon)
+        check(len(mon) > 0 and named + end == len(mon) and end <= 2,
+              f"(d) {named} of {len(mon)} monitor lines say (capillary), {end} (end)")
 
     print(f"{passed} passed, {failed} failed")
     sys.exit(1 if failed else 0)
