@@ -148,7 +148,7 @@ dcflow_test(validation_lock_exchange_sph "validation;mpi2;stability" ${DCTEST} r
             ${SPH_LOCK} -sph_dx 0.01)
 # The paper's device for its small density difference (methods/sph_paper_variant.opts, -sph_density_contrast 7:
 # 7 times the difference under g / 7; Ghasemi et al. 2010 section 5-1) on the default ISPH: g' and the band are
-# unchanged, Fr measured 0.4615 in 767 steps (0.4631 without it); the dense mass is the enlarged density's,
+# unchanged, Fr measured 0.4628 in 732 steps (0.4765 without it; 2026-12-15); the dense mass is the enlarged density's,
 # 0.3 x 0.2 m^2 x (998 + 7 x 14) kg/m^3 = 65.76 kg/m (60.72 at the scene's 1012). With g kept instead of g / 7
 # the front ran sqrt(7) times as fast: Fr 1.217, and the test failed.
 dcflow_test(validation_lock_exchange_sph_contrast "validation;mpi2" ${DCTEST} run --dcflow ${DCFLOW}
@@ -158,7 +158,8 @@ dcflow_test(validation_lock_exchange_sph_contrast "validation;mpi2" ${DCTEST} ru
 # The paper's ISPH at the real ratio (methods/sph_paper.opts: the explicit Farahani PPE, eq. 7 / 8's pair
 # coupling, a search every 50 steps; the stratification's hydrostatic pressure out of the PPE and shifting) at dx
 # 1 cm and dt 5e-4 s (25 times the paper's; 12 200 steps to t/t0 = 5, ~75 s on 2 ranks): Fr over t/t0 in [2, 5]
-# in the band. Measured 0.4798 on 1 and 2 ranks (2026-12-14). The paper's scheme as written (+
+# in the band. Measured 0.4798 on 1 and 2 ranks (2026-12-14); 0.4691 on 2 since the heavy fluid's wave bound
+# (2026-12-15: under a fixed -dt the residual time is the stable step's). The paper's scheme as written (+
 # sph_paper_literal.opts: g on every particle, no shifting) gives 0.2701, g on every particle with the shifting
 # kept 0.2297: the test fails. Without the shifting alone it stays in band here (0.4322; at dx 7.5 mm and dt 2e-4
 # Fr 0.39).
@@ -342,8 +343,9 @@ dcflow_test(stability_sph_rest_salt_1e4 "stability;mpi2" ${DCTEST} run --dcflow 
             -options_file ${OPTS}/scenes/stratified_rest.opts -options_file ${OPTS}/methods/sph.opts -sph_dx 0.01
             -sph_buoyancy stratified -t_end 224)
 # Internal seiche (scenes/internal_seiche.opts, the LES test of tests/verification/flow.cmake), dx = 5 mm (3 200
-# particles), 2 ranks, 27 s: the period within 10 % of linear theory (Lamb 1932: T = 10.59 s). Measured +5.07 %
-# with -sph_buoyancy stratified and -sph_pair_density mean (+6.1 % with the paper's pair coefficient; +8.4 % with
+# particles), 2 ranks, 27 s: the period within 10 % of linear theory (Lamb 1932: T = 10.59 s). Measured +4.25 %
+# (2026-12-15; +4.92 % under the light phase's wave bound, +5.07 % earlier) with -sph_buoyancy stratified and
+# -sph_pair_density mean (+6.1 % with the paper's pair coefficient; +8.4 % with
 # -sph_buoyancy reduced; the LES 80 x 40 gets +1.5 %). The ISPH damps the
 # swing to 1/5 in 2.5 periods (the LES keeps it): the shifting that keeps the particles ordered also diffuses the
 # interface (without it, -13.6 % and irregular). With the buoyancy halved in src/sph/gravity.cpp: +52 %.
