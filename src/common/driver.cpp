@@ -558,7 +558,7 @@ PetscErrorCode Run::Main(int *exit_code) {
     if (dt >= rest) {
       if (dt > rest && opt_.dt_fixed <= 0) dt_by_ = "end";
       dt = rest;
-    } else if (opt_.dt_fixed <= 0 && 2 * dt > rest)
+    } else if (opt_.dt_fixed <= 0 && 2 * dt > rest && 0.5 * rest >= opt_.dt_min)
       dt = 0.5 * rest, dt_by_ = "end";
     if (!(dt >= opt_.dt_min) && t_ + dt < scene_.t_end - eps) {
       PetscCall(PetscLogStagePop());
