@@ -541,13 +541,16 @@ PetscErrorCode SphMethod::SetUp(const Scene &scene_in) {
         continue;
       }
       // Wall band: every side the point lies beyond must be a wall; the kind is the side it is farthest past.
+      // Above the box: the top wall's L rows with their corner blocks, or under an open top the side walls
+      // alone, rising to ny_top (before 2026-12-15 a closed top's two corner blocks were left out: the fluid
+      // particle in a top corner saw a quarter of its support empty and was driven into the corner at
+      // 0.2-0.4 m/s, reflected by the wall guard every step, in every closed box).
       const bool bl = i < 0, br = i >= nx, bb = j < 0, bt = j >= ny;
-      if ((bl && !ctx_.wall[Left]) || (br && !ctx_.wall[Right]) || (bb && !ctx_.wall[Bottom]) ||
-          (bt && !ctx_.wall[Top]))
-        continue;
-      if (bt && j >= ny + L) continue;
-      if ((bl || br) && j >= ny_top) continue;
-      const double pastx = bl ? -x : (br ? x - scene.lx : -1), pasty = bb ? -y : (bt ? y - scene.ly : -1);
+      if ((bl && !ctx_.wall[Left]) || (br && !ctx_.wall[Right]) || (bb && !ctx_.wall[Bottom])) continue;
+      if (bt && (ctx_.wall[Top] ? j >= ny + L : !(bl || br) || j >= ny_top)) continue;
+      const bool top_wall = bt && ctx_.wall[Top];
+      const double pastx = bl ? -x : (br ? x - scene.lx : -1),
+                   pasty = bb ? -y : (top_wall ? y - scene.ly : -1);
       const PetscInt kind = pasty >= pastx ? (bb ? WallBottom : WallTop) : (bl ? WallLeft : WallRight);
       const double xc = std::clamp(x, 0.5 * ex_, scene.lx - 0.5 * ex_),
                    yc = std::clamp(y, 0.5 * ey_, scene.ly - 0.5 * ey_);
@@ -650,8 +653,9 @@ PetscErrorCode SphMethod::Rebuild(bool *ok, std::string *what) {
     partner_.assign(P_.n_all, -1);
     for (PetscInt a = 0; a < P_.n_own; ++a) {
       if (P_.kind[a] == FluidParticle) continue;
+      // (under an open top the side walls' rows above the box are their own first layer's)
       const PetscInt i = ij[a].first, j = ij[a].second, ic = std::clamp<PetscInt>(i, -1, nx),
-                     jc = std::clamp<PetscInt>(j, -1, ny);
+                     jc = ctx_.wall[Top] ? std::clamp<PetscInt>(j, -1, ny) : std::max<PetscInt>(j, -1);
       if (ic == i && jc == j) continue; // the first layer solves the PPE
       auto it = at.find(key(ic, jc));
       PetscCheck(it != at.end(), PETSC_COMM_SELF, PETSC_ERR_PLIB,
