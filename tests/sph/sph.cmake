@@ -380,9 +380,10 @@ dcflow_test(verification_sph_closed_corners "verification;mpi2" ${DCTEST} run --
 # put back in each top corner every step took that energy out, and Courant 0.2 gave +2.59 %. The period moves
 # with the shifting (A = 1 / 4: -4.14 / +8.42 %) and with the step through the residual's removal
 # (bench/results/seiche_ratio10_shift.md, seiche_ratio10_residual*.md). With the paper's eq. 7 coefficient
-# 8 m_b / (rho_a + rho_b)^2 and eq. 8's 1 / rho_a (-sph_pair_density paper) the run blew up at step 12 (before the
-# corner blocks). Like the saltwater seiche it did not converge with dx under the default residual removal (8 mm:
-# -10.4 %, 4 mm: +23 %, before the corner blocks; bench/README): the bound holds this resolution.
+# 8 m_b / (rho_a + rho_b)^2 and eq. 8's 1 / rho_a (-sph_pair_density paper) the step collapses at step 15 (at
+# Courant 0.1; step 12 at 0.2 before the corner blocks). Like the saltwater seiche it did not converge with dx
+# under the default residual removal (8 mm: -10.4 %, 4 mm: +23 %, before the corner blocks; bench/README): the
+# bound holds this resolution.
 dcflow_test(verification_seiche_sph_ratio10 "verification;mpi2" ${DCFLOW_PYTHON}
             ${CMAKE_CURRENT_SOURCE_DIR}/verification/check_seiche.py ${DCFLOW} "${MPIRUN_STR}"
             ${CMAKE_CURRENT_BINARY_DIR}/seiche_sph10 -n 2 --tol 0.05 -- -options_file ${OPTS}/scenes/internal_seiche.opts
