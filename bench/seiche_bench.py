@@ -11,7 +11,7 @@ every ISPH spacing and buoyancy. The extra options go last, e.g. another density
 Each run is tests/verification/check_seiche.py's (the same period measure, from the dense fluid's centre of mass).
 Writes bench/results/seiche[_TAG].csv, .md and .png (the signed period error against core-seconds).
 """
-import argparse, json, os, re, subprocess, sys
+import argparse, json, math, os, re, subprocess, sys
 from benchlib import DCFLOW, ENV, MPIEXEC, machine as machine_line, parse, results_path, write_csv
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -58,25 +58,23 @@ for method, res, buoy, cfl, shift, opts in configs:
     s = json.load(open(summary)) if os.path.exists(summary) else {}
     if (p.returncode or not m) and not s.get("exit_status"):
         sys.exit(f"bench: {method} {res}: {txt[-800:]}")
-    size = s.get("cells") or s.get("particles")
+    row = {"method": method, "resolution": res, "buoyancy": buoy, "cfl": cfl, "shift": shift,
+           "size": s.get("cells") or s.get("particles"), "steps": s["steps"], "wall_s": s["wall_s"],
+           "core_s": s["wall_s"] * a.ranks, "theory_s": float(th.group(1)) if th else math.nan,
+           "period_s": math.nan, "error_pct": math.nan, "swing_last_over_first": math.nan, "stopped_at_s": math.nan}
     if not m:  # the run stopped (a collapsed step): a row that says where, no period
-        rows.append({"method": method, "resolution": res, "buoyancy": buoy, "cfl": cfl, "shift": shift, "size": size,
-                     "steps": s["steps"], "wall_s": s["wall_s"], "core_s": s["wall_s"] * a.ranks,
-                     "theory_s": float(th.group(1)) if th else float("nan"), "period_s": float("nan"),
-                     "error_pct": float("nan"), "swing_last_over_first": float("nan"), "stopped_at_s": s["t"]})
+        row["stopped_at_s"] = s["t"]
         print(f"  {method} {res} {buoy} cfl {cfl} shift {shift}: stopped at t = {s['t']:.3f} s: {s.get('exit_message', '')}",
               flush=True)
-        continue
-    rows.append({"method": method, "resolution": res, "buoyancy": buoy, "cfl": cfl, "shift": shift, "size": size, "steps": s["steps"],
-                 "wall_s": s["wall_s"], "core_s": s["wall_s"] * a.ranks, "theory_s": float(th.group(1)),
-                 "period_s": float(m.group(1)),
-                 "error_pct": float(m.group(2)), "swing_last_over_first": float(d.group(1)) if d else float("nan"),
-                 "stopped_at_s": float("nan")})
-    print(f"  {method} {res} {buoy} cfl {cfl} shift {shift}: T {m.group(1)} s ({m.group(2)} %), swing ratio {rows[-1]['swing_last_over_first']}, "
-          f"{s['wall_s']:.1f} s", flush=True)
+    else:
+        row.update(period_s=float(m.group(1)), error_pct=float(m.group(2)),
+                   swing_last_over_first=float(d.group(1)) if d else math.nan)
+        print(f"  {method} {res} {buoy} cfl {cfl} shift {shift}: T {m.group(1)} s ({m.group(2)} %), swing ratio "
+              f"{row['swing_last_over_first']}, {s['wall_s']:.1f} s", flush=True)
+    rows.append(row)
 
 base = results_path("seiche", a.tag)
-theory = next((r["theory_s"] for r in rows if r["theory_s"] == r["theory_s"]), float("nan"))
+theory = next((r["theory_s"] for r in rows if not math.isnan(r["theory_s"])), math.nan)
 machine = machine_line()
 header = [f"machine: {machine}; ranks {a.ranks}", "command: bench/seiche_bench.py " + " ".join(argv),
           f"period error against linear theory T = {theory} s (Lamb 1932, art. 231); swing ratio: the last period's largest "
@@ -92,7 +90,7 @@ with open(base + ".md", "w") as f:
         f.write(f"| {r['method']} | {r['resolution']} | {r['buoyancy']} | {r['cfl']} | {r['shift']} | {r['size']} | {r['steps']} | "
                 f"{r['wall_s']:.1f} | "
                 f"{r['core_s']:.1f} | " + (f"{r['period_s']:.3f} | {r['error_pct']:+.2f} % | {r['swing_last_over_first']:.2f} |\n"
-                                           if r["stopped_at_s"] != r["stopped_at_s"] else
+                                           if math.isnan(r["stopped_at_s"]) else
                                            f"step collapsed at t = {r['stopped_at_s']:.3f} s | | |\n"))
 import matplotlib  # noqa: E402
 matplotlib.use("Agg")
@@ -100,7 +98,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 fig, ax = plt.subplots(figsize=(6, 4))
 for method, mk in (("les", "o"), ("sph", "s")):
     for buoy in sorted({r["buoyancy"] for r in rows if r["method"] == method}):
-        rr = [r for r in rows if r["method"] == method and r["buoyancy"] == buoy and r["error_pct"] == r["error_pct"]]
+        rr = [r for r in rows if r["method"] == method and r["buoyancy"] == buoy and not math.isnan(r["error_pct"])]
         ax.plot([r["core_s"] for r in rr], [r["error_pct"] for r in rr], mk,
                 label=f"{method.upper()}" + ("" if buoy == "-" else f" ({buoy})"))
         for r in rr:
