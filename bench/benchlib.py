@@ -106,6 +106,57 @@ def core_probe():
     return "core probe (numpy stream, best of 3): " + ", ".join(out)
 
 
+def pinned_pair(cmds, logs):
+    """The machine's own ceiling for a 2-rank speed-up, measured: two independent 1-rank runs started together,
+    each pinned to one CPU (taskset, no mpiexec, as Open MPI binds a 2-rank run's ranks to a core each). cmds[i]
+    is run i's dcflow command line (without a launcher), logs[i] its -log_view csv file.
+    Returns the two runs' Step-stage times in seconds, or None when taskset is missing. The ceiling is then
+    t1 / t_a + t1 / t_b for a 1-rank run alone taking t1: what two cores deliver together here, in units of one.
+    On this VM it has been well below 2 (shared caches, memory bandwidth or SMT siblings), and no 2-rank run of
+    any code beats it."""
+    import shutil, subprocess
+    cpus = sorted(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else []
+    if not shutil.which("taskset") or len(cpus) < 2:
+        return None
+    procs = []
+    for c, cmd in zip(cpus[:2], cmds):
+        full = ["taskset", "-c", str(c)] + cmd
+        print("bench:", " ".join(full), flush=True)
+        procs.append(subprocess.Popen(full, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=ENV))
+    outputs = [p.communicate()[0] for p in procs]
+    for p, o in zip(procs, outputs):
+        if p.returncode not in (0, 3):
+            print(o[-2000:])
+            sys.exit(f"bench: pinned run failed with exit {p.returncode}")
+    return [read_log_view(log)[("Step", "summary")] for log in logs]
+
+
+def ceiling_repetition(pairs, key, t1, steps, cmd_of, out_base):
+    """One repetition of --ceiling: pinned_pair of cmd_of(out, log) into out_base + "_pinned0" / "_pinned1", their
+    step times (over steps steps) appended to pairs[key] after t1, this repetition's 1-rank step time alone, and
+    printed."""
+    outs = [f"{out_base}_pinned{c}" for c in (0, 1)]
+    logs = [o + "_log.csv" for o in outs]
+    tp = pinned_pair([cmd_of(o, g) for o, g in zip(outs, logs)], logs)
+    if tp:
+        ta, tb = tp[0] / steps, tp[1] / steps
+        pairs.setdefault(key, []).append((t1, ta, tb))
+        print(f"  two 1-rank runs pinned at once: {ta * 1e3:.2f} / {tb * 1e3:.2f} ms/step, ceiling "
+              f"{t1 / ta + t1 / tb:.2f}", flush=True)
+
+
+def ceiling_text(alone, pairs, speedup):
+    """Markdown on the measured ceiling of a 2-rank speed-up (pinned_pair): alone, the 1-rank runs' step times of
+    each repetition; pairs, the two pinned runs' of each; speedup, the 2-rank speed-up of the fastest runs. The
+    ceiling compares like with like: the fastest 1-rank run alone against the fastest pinned run on each CPU."""
+    per_rep = [t / ta + t / tb for t, (ta, tb) in zip(alone, pairs)]
+    best = min(alone) * (1 / min(p[0] for p in pairs) + 1 / min(p[1] for p in pairs))
+    return (f" the machine's ceiling for a 2-rank speed-up, measured in the same window (`--ceiling`): two 1-rank "
+            f"runs at once, each pinned to its own CPU, deliver **{best:.2f}** times the throughput of one run alone "
+            f"(fastest runs; per repetition " + ", ".join(f"{c:.2f}" for c in per_rep) + "). The 2-rank speed-up "
+            f"of the fastest runs, {speedup:.2f}, is {speedup / best:.2f} of it.\n")
+
+
 def fastest_of(runs):
     """The fastest of repeated runs of one configuration (rows with s_per_step), with the number of runs, the
     median and the slowest step time added: on a shared VM the neighbours only ever add time."""

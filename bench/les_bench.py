@@ -2,8 +2,8 @@
 """VOF-LES cost per step: time per step and per cell-step, the split between its parts from -log_view, PPE
 iterations per step and memory per cell, for each grid and rank count; strong-scaling speed-up.
 
-  bench/les_bench.py [--grids 1500x300,750x150] [--ranks 1,2] [--steps 40] [--repeat 1] [--tag NAME]
-                     [-- extra dcflow options]
+  bench/les_bench.py [--grids 1500x300,750x150] [--ranks 1,2] [--steps 40] [--repeat 1] [--ceiling]
+                     [--tag NAME] [-- extra dcflow options]
 
 Runs the lock exchange (petsc_options/scenes/lock_exchange.opts, methods/les.opts) from rest for --steps steps
 after --warmup steps ... (the first steps include the solver set-up); writes bench/results/les_bench[_TAG].csv and
@@ -12,11 +12,14 @@ after --warmup steps ... (the first steps include the solver set-up); writes ben
 --repeat R runs every rank count R times, interleaved (1, 2, 1, 2, ...), and reports the fastest run of each
 (its -log_view split too), with the median and the slowest beside it: on a shared VM the neighbours only ever
 add time, and the same step times have come out 290-425 ms on one rank within ten minutes. The speed-up is
-given from the fastest runs and from the medians.
+given from the fastest runs and from the medians. --ceiling adds to each repetition two 1-rank runs at once,
+each pinned to its own CPU: what the two cores deliver together, the ceiling of any 2-rank speed-up on this
+machine (benchlib.pinned_pair).
 """
 import argparse, os
-from benchlib import (DCFLOW, MPIEXEC, add_median_speedups, add_speedups, core_probe, event_fractions, fastest_of,
-                      machine, parse, repeat_table, results_path, run_timed, write_csv)
+from benchlib import (DCFLOW, MPIEXEC, add_median_speedups, add_speedups, ceiling_repetition, ceiling_text,
+                      core_probe, event_fractions, fastest_of, machine, parse, repeat_table, results_path, run_timed,
+                      write_csv)
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -24,6 +27,7 @@ ap.add_argument("--grids", default="1500x300")
 ap.add_argument("--ranks", default="1,2")
 ap.add_argument("--steps", type=int, default=40)
 ap.add_argument("--repeat", type=int, default=1)
+ap.add_argument("--ceiling", action="store_true")
 ap.add_argument("--tag", default="")
 ap.add_argument("--scene", default="lock_exchange")
 ap.add_argument("--method", default="les")
@@ -37,15 +41,18 @@ PARTS = ["PPESolve", "PPEAssemble", "VOFAdvect", "MomConvect", "Viscosity", "Mom
          "SurfaceTension", "Curvature", "Diffusion", "Outflow"]
 
 
+def command(nx, ny, out, log):
+    """The dcflow command line (without its launcher) of grid nx x ny into folder out, log its -log_view csv."""
+    return [dcflow, "-options_file", f"{root}/petsc_options/scenes/{a.scene}.opts", "-options_file",
+            f"{root}/petsc_options/methods/{a.method}.opts", "-les_nx", str(nx), "-les_ny", str(ny), "-max_steps",
+            str(a.steps), "-output_dir", out, "-log_view", f":{log}:ascii_csv"] + extra
+
+
 def run_one(grid, nx, ny, n, rep):
     """One run of grid on n ranks: its row (time per step, split, PPE iterations, memory) and summary.json."""
     out = os.path.join(work, f"les_{nx}x{ny}_n{n}{a.tag}")
     log = out + "_log.csv"
-    cmd = mpiexec + ["-n", str(n), dcflow, "-options_file", f"{root}/petsc_options/scenes/{a.scene}.opts",
-                     "-options_file", f"{root}/petsc_options/methods/{a.method}.opts", "-les_nx", str(nx),
-                     "-les_ny", str(ny), "-max_steps", str(a.steps), "-output_dir", out,
-                     "-log_view", f":{log}:ascii_csv"] + extra
-    t, s, d = run_timed(cmd, out, log)
+    t, s, d = run_timed(mpiexec + ["-n", str(n)] + command(nx, ny, out, log), out, log)
     its = [float(x["ppe_iterations"]) for x in d[1:]]
     step = t[("Step", "summary")] / a.steps
     row = {"grid": grid, "cells": nx * ny, "ranks": n, "steps": a.steps, "s_per_step": step,
@@ -61,7 +68,7 @@ def run_one(grid, nx, ny, n, rep):
 
 probe_before = core_probe()
 print("bench:", probe_before, flush=True)
-rows = []
+rows, pairs = [], {}  # pairs: grid -> per repetition (1-rank alone, pinned a, pinned b) s/step
 for grid in a.grids.split(","):
     nx, ny = (int(v) for v in grid.split("x"))
     runs = {}
@@ -69,6 +76,9 @@ for grid in a.grids.split(","):
         for n in (int(r) for r in a.ranks.split(",")):
             row, s = run_one(grid, nx, ny, n, rep)
             runs.setdefault(n, []).append(row)
+        if a.ceiling and 1 in runs:
+            ceiling_repetition(pairs, grid, runs[1][-1]["s_per_step"], a.steps, lambda o, g: command(nx, ny, o, g),
+                               os.path.join(work, f"les_{nx}x{ny}{a.tag}"))
     rows += [fastest_of(rs) for rs in runs.values()]
 version = s.get("petsc_version", "?").strip()
 
@@ -93,4 +103,8 @@ with open(name + ".md", "w") as f:
                 f"{100 * r['frac_SGSModel']:.0f} % | {r['mem_bytes_per_cell']:.0f} |\n")
     if a.repeat > 1:
         f.write(repeat_table(rows, "grid", lambda r: r["grid"], a.repeat))
+    for grid, p in pairs.items():
+        two = [r for r in rows if r["grid"] == grid and r["ranks"] == 2]
+        f.write(f"\n{grid}:" + ceiling_text([q[0] for q in p], [q[1:] for q in p],
+                                             two[0]["speedup"] if two else float("nan")))
 print(f"bench: wrote {name}.csv and {name}.md")

@@ -4,7 +4,7 @@ continuity, PPE assembly, PPE solve and pressure gradient from -log_view, PPE it
 particle, for each particle spacing, rank count and PPE; strong-scaling speed-up.
 
   bench/sph_bench.py [--scene lock_exchange] [--dx 0.0075,0.003] [--ranks 1,2] [--steps 40]
-                     [--ppe assembled,explicit] [--repeat 1] [--tag NAME] [-- extra dcflow options]
+                     [--ppe assembled,explicit] [--repeat 1] [--ceiling] [--tag NAME] [-- extra dcflow options]
 
 Runs the scene (petsc_options/scenes/SCENE.opts with methods/sph.opts) from rest for --steps steps (step 1, with
 the solver set-up, is in the count: the time is the Step stage over all steps). "explicit" adds the paper's PPE
@@ -12,10 +12,13 @@ of methods/sph_paper.opts (-sph_ppe explicit, 50 sweeps to 1e-4) and its fixed d
 bench/results/sph_bench[_TAG].csv and .md with the machine line. The rank list is free, so the same script runs
 on a cluster (set MPIEXEC). --repeat R runs each rank count R times, interleaved, and reports the fastest run
 with the median and the slowest (as bench/les_bench.py; this VM's two vCPUs differ by up to 40 % at times).
+--ceiling adds to each repetition two 1-rank runs at once, each pinned to its own CPU: what the two cores deliver
+together, the ceiling of any 2-rank speed-up on this machine (benchlib.pinned_pair).
 """
 import argparse, os
-from benchlib import (DCFLOW, MPIEXEC, add_median_speedups, add_speedups, core_probe, event_fractions, fastest_of,
-                      machine, parse, repeat_table, results_path, run_timed, write_csv)
+from benchlib import (DCFLOW, MPIEXEC, add_median_speedups, add_speedups, ceiling_repetition, ceiling_text,
+                      core_probe, event_fractions, fastest_of, machine, parse, repeat_table, results_path, run_timed,
+                      write_csv)
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -25,6 +28,7 @@ ap.add_argument("--ranks", default="1,2")
 ap.add_argument("--steps", type=int, default=40)
 ap.add_argument("--ppe", default="assembled")
 ap.add_argument("--repeat", type=int, default=1)
+ap.add_argument("--ceiling", action="store_true")
 ap.add_argument("--tag", default="")
 a, extra, argv = parse(ap)
 work = os.path.join(root, "bench", "work")
@@ -36,16 +40,19 @@ PARTS = ["NbrSearch", "Halo", "Migrate", "Continuity", "PPEAssemble", "PPESolve"
 if a.scene == "dam_break":
     extra = ["-ambient_rho", "0"] + extra  # void above the water, as the paper's Fig. 2 run
 
+def command(dx, ppe, out, log):
+    """The dcflow command line (without its launcher) of spacing dx with PPE ppe into folder out, log its
+    -log_view csv."""
+    return [DCFLOW, "-options_file", f"{root}/petsc_options/scenes/{a.scene}.opts", "-options_file",
+            f"{root}/petsc_options/methods/sph.opts", "-sph_dx", dx, "-max_steps", str(a.steps),
+            "-diagnostics_every", "1e-12", "-output_dir", out, "-log_view", f":{log}:ascii_csv"] + PPE[ppe] + extra
+
+
 def run_one(dx, ppe, n, rep):
     """One run of spacing dx with PPE ppe on n ranks: its row and summary.json."""
     out = os.path.join(work, f"sph_{a.scene}_{dx}_{ppe}_n{n}{a.tag}")
     log = out + "_log.csv"
-    cmd = MPIEXEC + ["-n", str(n), DCFLOW, "-options_file", f"{root}/petsc_options/scenes/{a.scene}.opts",
-                     "-options_file", f"{root}/petsc_options/methods/sph.opts", "-sph_dx", dx,
-                     "-max_steps", str(a.steps), "-diagnostics_every", "1e-12", "-output_dir", out,
-                     "-log_view", f":{log}:ascii_csv"]
-    cmd += PPE[ppe] + extra
-    t, s, d = run_timed(cmd, out, log)
+    t, s, d = run_timed(MPIEXEC + ["-n", str(n)] + command(dx, ppe, out, log), out, log)
     its = [float(x["ppe_iterations"]) for x in d[1:]]
     dts = [float(x["dt"]) for x in d[1:]]  # the last: the adaptive step reached after the start-up
     npart = int(s["particles"]) + int(s["wall_particles"])
@@ -70,7 +77,7 @@ def run_one(dx, ppe, n, rep):
 
 probe_before = core_probe()
 print("bench:", probe_before, flush=True)
-rows = []
+rows, pairs = [], {}  # pairs: (dx, ppe) -> per repetition (1-rank alone, pinned a, pinned b) s/step
 for dx in a.dx.split(","):
     for ppe in a.ppe.split(","):
         runs = {}
@@ -78,6 +85,10 @@ for dx in a.dx.split(","):
             for n in (int(r) for r in a.ranks.split(",")):
                 row, s = run_one(dx, ppe, n, rep)
                 runs.setdefault(n, []).append(row)
+            if a.ceiling and 1 in runs:
+                ceiling_repetition(pairs, (dx, ppe), runs[1][-1]["s_per_step"], a.steps,
+                                   lambda o, g: command(dx, ppe, o, g),
+                                   os.path.join(work, f"sph_{a.scene}_{dx}_{ppe}{a.tag}"))
         rows += [fastest_of(rs) for rs in runs.values()]
 
 add_speedups(rows, lambda r: (r["dx"], r["ppe"]))
@@ -104,4 +115,8 @@ with open(name + ".md", "w") as f:
                 f"{100 * r['frac_rest']:.0f} % | {r['mem_bytes_per_particle']:.0f} |\n")
     if a.repeat > 1:
         f.write(repeat_table(rows, "dx [m], PPE", lambda r: f"{r['dx']:g}, {r['ppe']}", a.repeat))
+    for (dx, ppe), p in pairs.items():
+        two = [r for r in rows if r["dx"] == float(dx) and r["ppe"] == ppe and r["ranks"] == 2]
+        f.write(f"\ndx {dx}, {ppe} PPE:" + ceiling_text([q[0] for q in p], [q[1:] for q in p],
+                                                         two[0]["speedup"] if two else float("nan")))
 print(f"bench: wrote {name}.csv and {name}.md")
