@@ -145,12 +145,13 @@ def ceiling_repetition(pairs, key, t1, steps, cmd_of, out_base):
               f"{t1 / ta + t1 / tb:.2f}", flush=True)
 
 
-def ceiling_text(alone, pairs, speedup):
-    """Markdown on the measured ceiling of a 2-rank speed-up (pinned_pair): alone, the 1-rank runs' step times of
-    each repetition; pairs, the two pinned runs' of each; speedup, the 2-rank speed-up of the fastest runs. The
-    ceiling compares like with like: the fastest 1-rank run alone against the fastest pinned run on each CPU."""
-    per_rep = [t / ta + t / tb for t, (ta, tb) in zip(alone, pairs)]
-    best = min(alone) * (1 / min(p[0] for p in pairs) + 1 / min(p[1] for p in pairs))
+def ceiling_text(reps, speedup):
+    """Markdown on the measured ceiling of a 2-rank speed-up (pinned_pair): reps, per repetition the 1-rank step
+    time alone and the two pinned runs' (as ceiling_repetition stores them); speedup, the 2-rank speed-up of the
+    fastest runs. The ceiling compares like with like: the fastest 1-rank run alone against the fastest pinned run
+    on each CPU."""
+    per_rep = [t / ta + t / tb for t, ta, tb in reps]
+    best = min(r[0] for r in reps) * (1 / min(r[1] for r in reps) + 1 / min(r[2] for r in reps))
     return (f" the machine's ceiling for a 2-rank speed-up, measured in the same window (`--ceiling`): two 1-rank "
             f"runs at once, each pinned to its own CPU, deliver **{best:.2f}** times the throughput of one run alone "
             f"(fastest runs; per repetition " + ", ".join(f"{c:.2f}" for c in per_rep) + "). The 2-rank speed-up "

@@ -105,6 +105,5 @@ with open(name + ".md", "w") as f:
         f.write(repeat_table(rows, "grid", lambda r: r["grid"], a.repeat))
     for grid, p in pairs.items():
         two = [r for r in rows if r["grid"] == grid and r["ranks"] == 2]
-        f.write(f"\n{grid}:" + ceiling_text([q[0] for q in p], [q[1:] for q in p],
-                                             two[0]["speedup"] if two else float("nan")))
+        f.write(f"\n{grid}:" + ceiling_text(p, two[0]["speedup"] if two else float("nan")))
 print(f"bench: wrote {name}.csv and {name}.md")

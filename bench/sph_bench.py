@@ -117,6 +117,5 @@ with open(name + ".md", "w") as f:
         f.write(repeat_table(rows, "dx [m], PPE", lambda r: f"{r['dx']:g}, {r['ppe']}", a.repeat))
     for (dx, ppe), p in pairs.items():
         two = [r for r in rows if r["dx"] == float(dx) and r["ppe"] == ppe and r["ranks"] == 2]
-        f.write(f"\ndx {dx}, {ppe} PPE:" + ceiling_text([q[0] for q in p], [q[1:] for q in p],
-                                                         two[0]["speedup"] if two else float("nan")))
+        f.write(f"\ndx {dx}, {ppe} PPE:" + ceiling_text(p, two[0]["speedup"] if two else float("nan")))
 print(f"bench: wrote {name}.csv and {name}.md")
