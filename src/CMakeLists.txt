@@ -1,5 +1,7 @@
 add_library(dcflow_core STATIC
   common/options.cpp
+  common/checkpoint.cpp
+  common/finite.cpp
   common/scene.cpp
   common/effects.cpp
   common/log.cpp

@@ -2,7 +2,14 @@
 #include "common/driver.hpp"
 #include <cstdio>
 #include <cstdlib>
+#include <cerrno>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/stat.h>
+#include <vector>
 
 static const char help[] =
     "dcflow: lock-exchange gravity currents and dam breaks by VOF-LES (-method les) and ISPH (-method sph).\n"
@@ -34,35 +41,53 @@ static PetscErrorCode OneLineError(MPI_Comm comm, int line, const char *fun, con
   return n;
 }
 
+// What is wrong with options file `path` (given to option `opt`) or the files it includes, or "" when
+// nothing is: unreadable, a directory, two options on a line (PETSc stops with a trace on those), or an
+// include cycle (PETSc recurses until the stack overflows).
+static std::string CheckOptionsFile(const char *opt, const std::string &path,
+                                    std::vector<std::pair<std::string, std::string>> chain) {
+  struct stat st;
+  if (stat(path.c_str(), &st) != 0) return "cannot read '" + path + "' (" + std::strerror(errno) + ")";
+  if (S_ISDIR(st.st_mode)) return "'" + path + "' is a folder, not an options file";
+  std::error_code ec;
+  const std::string id = std::filesystem::weakly_canonical(path, ec).string();
+  for (const auto &c : chain)
+    if (c.first == id) {
+      std::string cycle;
+      for (const auto &d : chain) cycle += d.second + " -> ";
+      return "include cycle " + cycle + path;
+    }
+  chain.emplace_back(id, path);
+  std::ifstream f(path);
+  if (!f) return "cannot read '" + path + "'";
+  std::string line;
+  for (int n = 1; std::getline(f, line); ++n) {
+    std::istringstream ss(line.substr(0, line.find('#')));
+    std::vector<std::string> tok;
+    for (std::string t; ss >> t;) tok.push_back(t);
+    if (tok.size() > 2) return path + " line " + std::to_string(n) + ": one option per line (-name value)";
+    if (!std::strcmp(opt, "-options_file") && !tok.empty() && tok[0] == "-options_file") {
+      if (tok.size() < 2) return path + " line " + std::to_string(n) + ": -options_file needs a file name";
+      std::string why = CheckOptionsFile(opt, tok[1], chain);
+      if (!why.empty()) return why;
+    }
+  }
+  return "";
+}
+
 int main(int argc, char **argv) {
-  // PETSc would stop at an unreadable -options_file with a trace: check first, and say which file.
-  for (int k = 1; k + 1 < argc; ++k)
+  // PETSc stops at a bad -options_file with a trace (or recurses without end into a file that includes
+  // itself): check every file first, and say which in one line.
+  for (int k = 1; k < argc; ++k)
     if (!std::strcmp(argv[k], "-options_file") || !std::strcmp(argv[k], "-options_file_yaml")) {
-      FILE *f = std::fopen(argv[k + 1], "r");
-      if (!f) {
+      std::string why = k + 1 < argc ? CheckOptionsFile(argv[k], argv[k + 1], {}) : "needs a file name";
+      if (!why.empty()) {
         const char *r = std::getenv("OMPI_COMM_WORLD_RANK");
         if (!r || !std::strcmp(r, "0"))
-          fprintf(stderr, "dcflow: error: option %s: cannot read '%s'\n", argv[k], argv[k + 1]);
+          fprintf(stderr, "dcflow: error: option %s: %s\n", argv[k], why.c_str());
         return 1;
       }
-      // PETSc stops with a trace on a line holding two options: say so in one line instead.
-      char line[4096];
-      int n = 0;
-      while (std::fgets(line, sizeof line, f)) {
-        ++n;
-        char *save = nullptr, *tok = strtok_r(line, " \t\r\n", &save);
-        int count = 0;
-        for (; tok && tok[0] != '#'; tok = strtok_r(nullptr, " \t\r\n", &save)) ++count;
-        if (count > 2) {
-          const char *r = std::getenv("OMPI_COMM_WORLD_RANK");
-          if (!r || !std::strcmp(r, "0"))
-            fprintf(stderr, "dcflow: error: option %s: %s line %d: one option per line (-name value)\n",
-                    argv[k], argv[k + 1], n);
-          std::fclose(f);
-          return 1;
-        }
-      }
-      std::fclose(f);
+      ++k;
     }
   PetscErrorCode ierr = PetscInitialize(&argc, &argv, NULL, help);
   if (ierr) {

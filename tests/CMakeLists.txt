@@ -240,7 +240,7 @@ endforeach()
 # and the alternating sweep order, and the current amplifies the round-off: measured 8.5e-9 on 2 ranks, 3.9e-8 on
 # 1, and 1.2e-8 on 1 rank under -les_time euler, all from the moment the dense fluid reaches the outlet; a
 # right outlet velocity transported at t^n while the left one is extrapolated to mid-step differed by 3e-5).
-dcflow_test(outflow_mirror_left_right "mpi2" sh -c "${MPIRUN_STR} -n 2 ${DCFLOW} ${LOCK_STR} -bc_right outflow -domain_lx 1.0 -les_nx 100 -t_end 12 -output_dir out_r > /dev/null && ${MPIRUN_STR} -n 2 ${DCFLOW} ${LOCK_STR} -bc_left outflow -domain_lx 1.0 -les_nx 100 -dense_region 0.7,0,1.0,0.2 -t_end 12 -output_dir out_l > /dev/null && ${DCFLOW_PYTHON} -c \"import csv
+dcflow_test(outflow_mirror_left_right "mpi2" sh -c "${MPIRUN_STR} -n 2 ${DCFLOW} ${LOCK_STR} -bc_right outflow -domain_lx 1.0 -les_nx 100 -t_end 12 -output_dir out_r -output_overwrite > /dev/null && ${MPIRUN_STR} -n 2 ${DCFLOW} ${LOCK_STR} -bc_left outflow -domain_lx 1.0 -les_nx 100 -dense_region 0.7,0,1.0,0.2 -t_end 12 -output_dir out_l -output_overwrite > /dev/null && ${DCFLOW_PYTHON} -c \"import csv
 r = [float(x['mass_dense']) for x in csv.DictReader(open('out_r/diagnostics.csv'))]
 l = [float(x['mass_dense']) for x in csv.DictReader(open('out_l/diagnostics.csv'))]
 d = max(abs(p - q) for p, q in zip(r, l)) / r[0]
@@ -286,7 +286,7 @@ cli_error(exclusive_effects 1 "mutually exclusive" ${LOCK} -effects gravity,visc
 cli_error(circle_outside 1 "-dense_circle: disc 0.1,0.1,0.5 lies outside the domain" ${LOCK} -dense_circle 0.1,0.1,0.5)
 cli_error(negative_cfl 1 "-les_cfl: -0.1 must be > 0" ${LOCK} -les_cfl -0.1)
 cli_error(unknown_bc 2 "Unknown option sticky for -bc_left" ${LOCK} -bc_left sticky)
-cli_error(restart_missing 1 "cannot read HDF5 file 'nowhere/checkpoint.h5'" ${LOCK} -restart nowhere/checkpoint.h5)
+cli_error(restart_missing 1 "option -restart: 'nowhere/checkpoint.h5': cannot read it" ${LOCK} -restart nowhere/checkpoint.h5)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/inviscid.opts "-domain_lx 2\n-domain_ly 0.2\n-effects gravity,interface
 -dense_rho 1012\n-ambient_rho 998\n-dense_region 0,0,0.3,0.2\n-t_end 1\n")
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/malformed.opts "-domain_lx 2 -domain_ly 0.2\n")
@@ -305,3 +305,28 @@ cli_error(dt_gravity_without_gravity 1 "option -les_dt_gravity measured: needs e
 dcflow_test(stability_drop_ratio_1000 "stability;mpi2" ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}"
             -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/drop_1000 --expect diag.u_max.max=0,1e-2 --
             -options_file ${OPTS}/scenes/static_droplet.opts -les_nx 32 -les_ny 32 -ambient_rho 0.001 -t_end 0.5)
+
+# --- nothing hangs, nothing is lost, nothing is silently wrong (issue 31) ------------------------------------------
+set(REL ${DCFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_reliability.py ${DCFLOW} "${MPIRUN_STR}")
+dcflow_test(cli_run_folder "cli;mpi2" ${REL} ${CMAKE_CURRENT_BINARY_DIR}/rel folder -n 2 -- ${LOCK})
+dcflow_test(cli_bad_checkpoint "cli;mpi2" ${REL} ${CMAKE_CURRENT_BINARY_DIR}/rel checkpoint -n 2 -- ${LOCK})
+dcflow_test(cli_bad_checkpoint_sph cli ${REL} ${CMAKE_CURRENT_BINARY_DIR}/rel_sph checkpoint -n 1 --
+            -options_file ${OPTS}/scenes/lock_exchange.opts -options_file ${OPTS}/methods/sph.opts -sph_dx 0.02)
+dcflow_test(stability_disk_full "stability;mpi2" ${REL} ${CMAKE_CURRENT_BINARY_DIR}/rel diskfull -n 2 -- ${LOCK})
+set_tests_properties(stability_disk_full PROPERTIES SKIP_RETURN_CODE 77)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/self.opts "-options_file ${CMAKE_CURRENT_BINARY_DIR}/self.opts\n")
+cli_error(options_file_cycle 1 "option -options_file: include cycle .*self.opts -> .*self.opts" -options_file
+          ${CMAKE_CURRENT_BINARY_DIR}/self.opts)
+cli_error(options_file_folder 1 "option -options_file: '.*' is a folder" -options_file ${CMAKE_CURRENT_BINARY_DIR})
+dcflow_test(cli_options_file_no_value cli ${DCTEST} error --match "option -options_file: needs a file name" --
+            ${MPIRUN} -n 1 ${DCFLOW} ${LOCK} -options_file)
+# Scene values that make g', t0 or the stable step meaningless (a 1e10 m channel hung the PPE set-up).
+cli_error(insane_length 1 "option -domain_lx: 1e\\+10 lies outside the sane range" ${LOCK} -domain_lx 1e10)
+cli_error(insane_density 2 "option -dense_rho: 1e\\+300 lies outside the sane range" ${LOCK} -dense_rho 1e300)
+cli_error(insane_viscosity 1 "option -dense_nu: 1e\\+300 lies outside the sane range" ${LOCK} -dense_nu 1e300)
+cli_error(no_density_difference 1 "a density difference below 1e-7" ${LOCK} -ambient_rho 1011.99999999)
+# Memory: refused before anything is allocated (~300 GB here; the 2 MB limit on an ordinary run; the ISPH too).
+cli_error(memory_grid 2 "the run needs about 3.. GB of memory on a node" ${LOCK} -les_nx 20000 -les_ny 20000)
+cli_error(memory_limit 1 "more than the 0.002 GB of -memory_limit" ${LOCK} -memory_limit 0.002)
+cli_error(memory_particles 1 "the run needs about .* GB of memory" -options_file ${OPTS}/scenes/lock_exchange.opts
+          -options_file ${OPTS}/methods/sph.opts -sph_dx 1e-4)

@@ -2,10 +2,13 @@
 #include "common/log.hpp"
 #include "common/method.hpp"
 #include "common/options.hpp"
+#include <hdf5.h>
 #include <petscksp.h>
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -20,19 +23,22 @@ static void OnSignal(int sig) {
 
 struct RunOptions {
   std::string method = "les", output_dir, restart;
+  PetscBool overwrite = PETSC_FALSE;
+  PetscReal memory_limit = 0; // [GB] per node; 0: what the node has available
   PetscReal dt_fixed = 0, dt_min = 0, output_every = 0, diagnostics_every = 0, checkpoint_every = 0;
   PetscInt monitor_every = 0, max_steps = 0, dt_retry = 4;
   PetscReal fit[2] = {2.0, 12.0}; // window in t/t0 for the front Froude number fit
 };
 
 static PetscErrorCode RunOptionsRead(RunOptions *o) {
-  static const char *reals[] = {"-dt", "-dt_min", "-output_every", "-diagnostics_every", "-checkpoint_every"};
+  static const char *reals[] = {
+      "-dt", "-dt_min", "-output_every", "-diagnostics_every", "-checkpoint_every", "-memory_limit"};
   const auto &reg = MethodRegistry();
   std::vector<const char *> names;
   for (const auto &m : reg) names.push_back(m.name);
   PetscInt imethod = 0, nfit = 2;
   char dir[PETSC_MAX_PATH_LEN] = "", restart[PETSC_MAX_PATH_LEN] = "";
-  PetscBool set_fit;
+  PetscBool set_fit, set_dir;
   PetscFunctionBeginUser;
   for (const char *r : reals) PetscCall(OptionCheckReal(r));
   PetscCall(OptionCheckInt("-monitor_every"));
@@ -49,8 +55,18 @@ static PetscErrorCode RunOptionsRead(RunOptions *o) {
                              "Smallest adaptive time step before the run is declared collapsed [s] "
                              "(default 1e-9 t_end)",
                              "", o->dt_min, &o->dt_min, NULL));
-  PetscCall(PetscOptionsString("-output_dir", "Output folder (default out/<scene>-<method>)", "", dir, dir,
-                               sizeof dir, NULL));
+  PetscCall(
+      PetscOptionsString("-output_dir",
+                         "Output folder (default out/<scene>-<method>), locked for the run's life; a run "
+                         "that is not a -restart of its checkpoint refuses one that holds results",
+                         "", dir, dir, sizeof dir, &set_dir));
+  PetscCall(PetscOptionsBool("-output_overwrite",
+                             "Replace the results of an earlier run in -output_dir (removed first)", "",
+                             o->overwrite, &o->overwrite, NULL));
+  PetscCall(PetscOptionsReal("-memory_limit",
+                             "Memory the run may take on one node [GB] (0: what the node has available); a "
+                             "run estimated above it is refused before it allocates",
+                             "", o->memory_limit, &o->memory_limit, NULL));
   PetscCall(PetscOptionsReal("-output_every", "Snapshot interval [s] (0: initial and final state only)", "",
                              o->output_every, &o->output_every, NULL));
   PetscCall(PetscOptionsReal("-diagnostics_every",
@@ -78,6 +94,8 @@ static PetscErrorCode RunOptionsRead(RunOptions *o) {
                                   o->fit, &nfit, &set_fit));
   PetscOptionsEnd();
   o->method = names[imethod];
+  DcCheckInput(!set_dir || dir[0], "option -output_dir: needs a folder name (got an empty one)");
+  PetscCall(OptionRequireNonNegative("-memory_limit", o->memory_limit));
   o->output_dir = dir;
   o->restart = restart;
   if (o->dt_fixed != 0) PetscCall(OptionRequirePositive("-dt", o->dt_fixed));
@@ -131,6 +149,8 @@ private:
   RunOptions opt_;
   Scene scene_;
   std::unique_ptr<Method> method_;
+  Definition def_; // the run's definition, recorded in its checkpoints (checkpoint.hpp)
+  FolderLock lock_;
   LogStages stages_{};
   MPI_Comm comm_ = PETSC_COMM_WORLD;
   PetscMPIInt rank_ = 0, size_ = 1;
@@ -152,12 +172,21 @@ private:
   double Wall() const { return MPI_Wtime() - wall0_ + wall_offset_; }
   std::string Path(const std::string &f) const { return opt_.output_dir + "/" + f; }
   PetscErrorCode Help();
+  PetscErrorCode CheckFootprint();
+  PetscErrorCode CheckFolder(bool in_place);
+  PetscErrorCode PrepareFolder(bool in_place);
   PetscErrorCode RestartFrom();
   PetscErrorCode OpenCsv(bool restarted);
   PetscErrorCode Row();
   PetscErrorCode Snapshot();
   PetscErrorCode CheckpointWrite(const char *name = "checkpoint.h5");
-  PetscErrorCode Summary(int status, const std::string &message);
+  PetscErrorCode Summary(int status, const std::string &message, bool *ok = nullptr);
+  // The outputs of a run, each written under Write's guard.
+  enum class Out { Row, Snapshot, Checkpoint, Collapsed };
+  PetscErrorCode Write(Out what, bool *ok);
+  std::string io_error_;          // an output that failed: what and why
+  bool in_place_ = false;         // a -restart of this folder's own checkpoint.h5
+  double file_bytes_[2] = {0, 0}; // the size of the last snapshot and checkpoint written (rank 0)
   PetscErrorCode Monitor(bool force);
   PetscErrorCode Fail(int code, const std::string &what, int *exit_code, bool state_good = true);
   PetscErrorCode Stop(int code, const std::string &msg, int *exit_code);
@@ -222,7 +251,8 @@ PetscErrorCode Run::Row() {
                  (long long)ppe_its_, Wall(), (double)cfl_, (double)diag_.nose_x);
     for (const auto &e : diag_.extra) std::fprintf(csv_, ",%.10g", (double)e.second);
     std::fprintf(csv_, "\n");
-    std::fflush(csv_);
+    PetscCheck(std::fflush(csv_) == 0 && !std::ferror(csv_), PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE,
+               "cannot write %s", Path("diagnostics.csv").c_str());
   }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -236,6 +266,7 @@ PetscErrorCode Run::Snapshot() {
   PetscCall(PetscSNPrintf(name, sizeof name, "snap_%05d.h5", (int)snap_index_));
   std::string file = Path(name), tmp = file + ".tmp";
   PetscCall(OpenHdf5(comm_, tmp, FILE_MODE_WRITE, &h5));
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", kCheckpointKind, PETSC_STRING, "snapshot"));
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "time", PETSC_REAL, &t_));
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "step", PETSC_INT, &step_));
   PetscCall(method_->WriteSnapshot(h5, name, &grid));
@@ -263,7 +294,11 @@ PetscErrorCode Run::CheckpointWrite(const char *name) {
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(ev_ckpt_, 0, 0, 0, 0));
   std::string file = Path(name), tmp = file + ".tmp";
+  const bool collapsed = std::string(name) == "collapsed.h5"; // to look at, not to restart from
   PetscCall(OpenHdf5(comm_, tmp, FILE_MODE_WRITE, &h5));
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", kCheckpointKind, PETSC_STRING,
+                                          collapsed ? "collapsed state" : "checkpoint"));
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", kCheckpointDefinition, PETSC_STRING, def_.Text().c_str()));
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "time", PETSC_REAL, &t_));
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "step", PETSC_INT, &step_));
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "dt", PETSC_REAL, &dt_));
@@ -283,6 +318,7 @@ PetscErrorCode Run::RestartFrom() {
   PetscViewer h5;
   char *mname = nullptr;
   PetscFunctionBeginUser;
+  PetscCall(CheckpointValidate(comm_, opt_.restart, def_));
   PetscCall(OpenHdf5(comm_, opt_.restart, FILE_MODE_READ, &h5));
   PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "method", PETSC_STRING, NULL, &mname));
   std::string m(mname);
@@ -297,12 +333,13 @@ PetscErrorCode Run::RestartFrom() {
   PetscCall(method_->Restart(h5));
   PetscCall(PetscViewerDestroy(&h5));
   // Restarted in place (the usual use): that checkpoint is this run's last good one until it writes another.
-  std::error_code ec;
-  if (std::filesystem::equivalent(opt_.restart, Path("checkpoint.h5"), ec)) ckpt_t_ = t_;
+  if (in_place_) ckpt_t_ = t_;
   DcCheckInput(t_ < scene_.t_end,
                "option -restart: the checkpoint is at t = %.6g s, not before -t_end %.6g s", (double)t_,
                (double)scene_.t_end);
-  // Keep the index of the snapshots written before the checkpoint.
+  // Keep the index of the snapshots written before the checkpoint (in this folder: a restart elsewhere starts
+  // a new index).
+  if (!in_place_) PetscFunctionReturn(PETSC_SUCCESS);
   std::ifstream in(Path("snapshots.csv"));
   std::string line;
   std::getline(in, line);
@@ -325,7 +362,7 @@ PetscErrorCode Run::RestartFrom() {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode Run::Summary(int status, const std::string &message) {
+PetscErrorCode Run::Summary(int status, const std::string &message, bool *ok) {
   Json j;
   char version[128];
   PetscFunctionBeginUser;
@@ -349,7 +386,11 @@ PetscErrorCode Run::Summary(int status, const std::string &message) {
       .Num("t_end", scene_.t_end)
       .Num("wall_s", Wall());
   j.StrList("effects", method_ ? method_->ConstructedEffects() : std::vector<std::string>{});
-  j.Str("petsc_version", version).Obj("options", o).Int("exit_status", status).Str("exit_message", message);
+  j.Str("petsc_version", version).Obj("options", o);
+  if (status < 0)
+    j.Null("exit_status").Str("exit_message", message); // running: the reserve written at the start
+  else
+    j.Int("exit_status", status).Str("exit_message", message);
   j.Num("front_x", diag_.front_x).Num("front_x_over_H", scene_.H > 0 ? diag_.front_x / scene_.H : NAN);
   j.Num("front_fr", FitFroude(history_, scene_, opt_.fit));
   j.Num("nose_fr", FitFroude(nose_, scene_, opt_.fit)).Num("nose_x", diag_.nose_x);
@@ -360,7 +401,13 @@ PetscErrorCode Run::Summary(int status, const std::string &message) {
   PetscCallMPI(MPI_Allreduce(&mem, &memsum, 1, MPI_DOUBLE, MPI_SUM, comm_));
   j.Num("memory_max_bytes", memsum); // resident set, summed over the ranks
   j.Obj("scales", scales).Obj("domain", domain).Str("machine", Machine()).Int("snapshots", snap_index_);
-  PetscCall(WriteTextAtomic(comm_, Path("summary.json"), j.Text() + "\n"));
+  std::string text = j.Text() + "\n";
+  // At the start the summary reserves room on the disk (blanks after the text), so that the last one can be
+  // written in its place when the disk has filled.
+  if (status < 0) text.resize(text.size() + 65536, ' ');
+  bool written;
+  PetscCall(WriteTextReserved(comm_, Path("summary.json"), text, &written));
+  if (ok) *ok = written;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -384,11 +431,12 @@ PetscErrorCode Run::Monitor(bool force) {
 PetscErrorCode Run::Fail(int code, const std::string &what, int *exit_code, bool state_good) {
   PetscFunctionBeginUser;
   char msg[1024];
+  bool ok;
   if (!state_good) {
     // A collapsed step: the steps before it were committed while they grew without bound (a particle at
     // 2e7 m/s when the ISPH's step fell below -dt_min), so the state is not a good one. Written apart for a
     // look; checkpoint.h5 keeps the last good state, if the run wrote one.
-    PetscCall(CheckpointWrite("collapsed.h5"));
+    PetscCall(Write(Out::Collapsed, &ok));
     char last[512];
     if (ckpt_t_ >= 0)
       PetscCall(PetscSNPrintf(last, sizeof last, "the last checkpoint, t = %.6g s, is %s", (double)ckpt_t_,
@@ -398,14 +446,19 @@ PetscErrorCode Run::Fail(int code, const std::string &what, int *exit_code, bool
     PetscCall(
         PetscSNPrintf(msg, sizeof msg,
                       "%s at step %lld, t = %.6g s (all ranks); the state that collapsed it (to look at, "
-                      "not to trust) written to %s; %s",
-                      what.c_str(), (long long)step_ + 1, (double)t_, Path("collapsed.h5").c_str(), last));
+                      "not to trust) %s %s; %s",
+                      what.c_str(), (long long)step_ + 1, (double)t_,
+                      ok ? "written to" : "could not be written to", Path("collapsed.h5").c_str(), last));
     PetscCall(Stop(code, msg, exit_code));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
   // The method's state is the last good one (Step is transactional): write it.
-  PetscCall(CheckpointWrite());
-  PetscCall(Snapshot());
+  PetscCall(Write(Out::Checkpoint, &ok));
+  if (ok) PetscCall(Write(Out::Snapshot, &ok));
+  if (!ok) {
+    PetscCall(Stop(EXIT_IO, io_error_ + ", after: " + what, exit_code));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
   PetscCall(PetscSNPrintf(msg, sizeof msg,
                           "%s at step %lld, t = %.6g s (all ranks); last good state written to %s",
                           what.c_str(), (long long)step_ + 1, (double)t_, Path("checkpoint.h5").c_str()));
@@ -414,17 +467,158 @@ PetscErrorCode Run::Fail(int code, const std::string &what, int *exit_code, bool
 }
 
 // Every early end of the loop: summary.json with the status, one line (stderr unless stopped as asked), the
-// diagnostics file closed.
-PetscErrorCode Run::Stop(int code, const std::string &msg, int *exit_code) {
+// diagnostics file closed. A summary that cannot be written makes it an I/O failure.
+PetscErrorCode Run::Stop(int code, const std::string &msg_in, int *exit_code) {
+  std::string msg = msg_in;
+  bool ok;
   PetscFunctionBeginUser;
   if (!rank_ && csv_) std::fclose(csv_), csv_ = nullptr;
-  PetscCall(Summary(code, msg));
+  PetscCall(Summary(code, msg, &ok));
+  if (!ok) {
+    msg = "cannot write " + Path("summary.json") + " (" +
+          (io_error_.empty() ? "write failed" : "disk full?") + "), after: " + msg;
+    code = EXIT_IO;
+  }
   if (code == EXIT_MAX_STEPS)
     PetscCall(PetscPrintf(comm_, "dcflow: %s\n", msg.c_str()));
   else
-    PetscCall(
-        PetscFPrintf(comm_, stderr, "dcflow: %s%s\n", code == EXIT_NUMERICS ? "error: " : "", msg.c_str()));
+    PetscCall(PetscFPrintf(comm_, stderr, "dcflow: %s%s\n",
+                           code == EXIT_NUMERICS || code == EXIT_IO ? "error: " : "", msg.c_str()));
   *exit_code = code;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// An output under a guard: an I/O failure (disk full, a folder made unwritable) is no PETSc error to abort
+// the ranks on but the run's end with EXIT_IO (*ok = false, io_error_ says what), its temporary files removed
+// so that the previous checkpoint and snapshots stay whole.
+PetscErrorCode Run::Write(Out what, bool *ok) {
+  char snap[32];
+  PetscFunctionBeginUser;
+  PetscCall(PetscSNPrintf(snap, sizeof snap, "snap_%05d.h5", (int)snap_index_));
+  const std::string file = what == Out::Row         ? "diagnostics.csv"
+                           : what == Out::Snapshot  ? snap
+                           : what == Out::Collapsed ? "collapsed.h5"
+                                                    : "checkpoint.h5";
+  // An HDF5 file is written by all ranks together, and a rank whose write fails leaves the others waiting in
+  // HDF5's collective calls: so first make sure the disk has room for it, from the size of the last file of
+  // its kind (the footprint's estimate before the first).
+  const int kind = what == Out::Snapshot ? 0 : 1;
+  int room = 1;
+  double need = 0, free = 0;
+  if (what != Out::Row && !rank_) {
+    need = 1.05 * (file_bytes_[kind] > 0 ? file_bytes_[kind] : method_->Estimate(scene_).snapshot) + 65536;
+    free = FreeDiskBytes(opt_.output_dir);
+    room = free >= need;
+  }
+  PetscCallMPI(MPI_Bcast(&room, 1, MPI_INT, 0, comm_));
+  PetscErrorCode e = 0;
+  int err = 0;
+  if (room) {
+    PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, NULL));
+    errno = 0;
+    e = what == Out::Row ? Row() : what == Out::Snapshot ? Snapshot() : CheckpointWrite(file.c_str());
+    err = errno;
+    PetscCall(PetscPopErrorHandler());
+  }
+  int bad = e || !room ? 1 : 0, any = 0;
+  PetscCallMPI(MPI_Allreduce(&bad, &any, 1, MPI_INT, MPI_MAX, comm_));
+  *ok = !any;
+  if (!any) {
+    std::error_code ec;
+    if (what != Out::Row && !rank_) file_bytes_[kind] = (double)std::filesystem::file_size(Path(file), ec);
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  char why[256] = "";
+  if (!rank_) {
+    for (const auto &f : RunFiles(opt_.output_dir))
+      if (f.size() > 4 && f.compare(f.size() - 4, 4, ".tmp") == 0) std::remove(Path(f).c_str());
+    if (!room)
+      std::snprintf(why, sizeof why, "no space left on device: it needs %.3g MB, %.3g MB are free",
+                    need / 1e6, free / 1e6);
+    else
+      std::snprintf(why, sizeof why, "%s",
+                    FreeDiskBytes(opt_.output_dir) < 1e6 ? "no space left on device"
+                    : err                                ? std::strerror(err)
+                                                         : "write failed");
+  }
+  PetscCallMPI(MPI_Bcast(why, sizeof why, MPI_CHAR, 0, comm_));
+  io_error_ = "cannot write " + Path(file) + " (" + why + ")";
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// The run's estimated memory against what a node can give it, before anything is allocated.
+PetscErrorCode Run::CheckFootprint() {
+  MPI_Comm node;
+  PetscMPIInt on_node, most;
+  PetscFunctionBeginUser;
+  const Footprint f = method_->Estimate(scene_);
+  PetscCallMPI(MPI_Comm_split_type(comm_, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node));
+  PetscCallMPI(MPI_Comm_size(node, &on_node));
+  PetscCallMPI(MPI_Comm_free(&node));
+  PetscCallMPI(MPI_Allreduce(&on_node, &most, 1, MPI_INT, MPI_MAX, comm_));
+  // Each rank: PETSc, MPI and the code (~55 MB measured), and its share of the state.
+  const double per_rank = 6e7 + f.memory / size_, need = per_rank * most;
+  double avail = opt_.memory_limit > 0 ? opt_.memory_limit * 1e9 : NodeMemoryAvailable(), limit;
+  PetscCallMPI(MPI_Allreduce(&avail, &limit, 1, MPI_DOUBLE, MPI_MIN, comm_));
+  DcCheckInput(
+      limit <= 0 || need <= limit,
+      "the run needs about %.3g GB of memory on a node (%d rank(s) x %.3g GB), more than the %.3g GB "
+      "%s: fewer cells or particles, more nodes, or -memory_limit GB to override",
+      need / 1e9, (int)most, per_rank / 1e9, limit / 1e9,
+      opt_.memory_limit > 0 ? "of -memory_limit" : "the node has available");
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// Before anything is read or written there: a folder that holds another run's results is refused, unless this
+// run continues that run's checkpoint (in place) or -output_overwrite says to replace them.
+PetscErrorCode Run::CheckFolder(bool in_place) {
+  char msg[1024] = "";
+  PetscFunctionBeginUser;
+  if (!rank_ && !in_place && !opt_.overwrite) {
+    const auto files = RunFiles(opt_.output_dir);
+    if (!files.empty())
+      std::snprintf(msg, sizeof msg,
+                    "option -output_dir: %s holds the results of another run (%s%s, %d file(s)); add "
+                    "-output_overwrite to replace them, -restart %s to continue that run, or choose another "
+                    "-output_dir",
+                    opt_.output_dir.c_str(), files[0].c_str(), files.size() > 1 ? ", ..." : "",
+                    (int)files.size(), Path("checkpoint.h5").c_str());
+  }
+  PetscCallMPI(MPI_Bcast(msg, sizeof msg, MPI_CHAR, 0, comm_));
+  DcCheckInput(!msg[0], "%s", msg);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// After every input check, before the first output: the earlier run's files go (-output_overwrite), or, for a
+// run continuing in place, what its checkpoint does not cover (a summary, a collapsed state, snapshots past
+// the checkpoint's). Then summary.json says the run is running, and reserves room for the last one.
+PetscErrorCode Run::PrepareFolder(bool in_place) {
+  PetscFunctionBeginUser;
+  if (!rank_) {
+    std::error_code ec;
+    for (const auto &f : RunFiles(opt_.output_dir)) {
+      const std::string p = Path(f);
+      if (!opt_.restart.empty() && std::filesystem::equivalent(p, opt_.restart, ec)) continue; // the source
+      bool stale = !in_place || f == "summary.json" || f == "collapsed.h5" ||
+                   (f.size() > 4 && f.compare(f.size() - 4, 4, ".tmp") == 0);
+      if (f.rfind("snap_", 0) == 0 && std::atoi(f.c_str() + 5) >= snap_index_) stale = true;
+      if (stale && (in_place || opt_.overwrite)) std::filesystem::remove(p, ec);
+    }
+  }
+  PetscCallMPI(MPI_Barrier(comm_));
+  bool ok;
+  PetscCall(Summary(-1, "running", &ok));
+  PetscCheck(ok, comm_, PETSC_ERR_FILE_WRITE, "cannot write %s", Path("summary.json").c_str());
+  // Snapshots (and the checkpoint) the run will write, against the folder's free space: a warning only.
+  const Footprint f = method_->Estimate(scene_);
+  const double n = opt_.output_every > 0 ? scene_.t_end / opt_.output_every + 2 : 2;
+  const double need = f.snapshot * (n + 2), free = FreeDiskBytes(opt_.output_dir);
+  if (free > 0 && need > free)
+    PetscCall(
+        PetscPrintf(comm_,
+                    "dcflow: warning: the run's %d snapshots and checkpoints need about %.3g GB, and %s has "
+                    "%.3g GB free\n",
+                    (int)n, need / 1e9, opt_.output_dir.c_str(), free / 1e9));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -452,9 +646,19 @@ PetscErrorCode Run::Main(int *exit_code) {
   PetscCall(MethodCheckEffects(entry->name, entry->effects, scene_.effects));
   method_ = entry->create();
   PetscCall(method_->SetFromOptions());
+  PetscCall(CheckFootprint());
   PetscCall(method_->SetUp(scene_));
+  SceneDefine(scene_, &def_);
+  method_->Define(&def_);
   if (opt_.output_dir.empty()) opt_.output_dir = "out/" + scene_.name + "-" + opt_.method;
-  bool restarted = !opt_.restart.empty();
+  const bool restarted = !opt_.restart.empty();
+  PetscCall(MakeDir(comm_, opt_.output_dir));
+  PetscCall(lock_.Acquire(comm_, opt_.output_dir));
+  {
+    std::error_code ec;
+    in_place_ = restarted && std::filesystem::equivalent(opt_.restart, Path("checkpoint.h5"), ec);
+  }
+  PetscCall(CheckFolder(in_place_));
   if (restarted) PetscCall(RestartFrom());
   PetscCall(method_->Diagnose(&diag_));
 
@@ -473,26 +677,26 @@ PetscErrorCode Run::Main(int *exit_code) {
   if (opt_.dt_min == 0) opt_.dt_min = 1e-9 * scene_.t_end;
   if (opt_.diagnostics_every == 0) opt_.diagnostics_every = scene_.t_end / 2000;
 
-  PetscCall(MakeDir(comm_, opt_.output_dir));
-  PetscCall(OpenCsv(restarted));
-  if (restarted) row_step_ = step_; // its row is among those kept
-  // A collapsed state of an earlier run in this folder is not this run's.
-  if (!rank_) {
-    std::error_code ec;
-    std::filesystem::remove(Path("collapsed.h5"), ec);
-  }
+  PetscCall(PrepareFolder(in_place_));
+  PetscCall(OpenCsv(in_place_));
+  if (in_place_) row_step_ = step_; // its row is among those kept
   PetscCall(PetscLogStagePop());
 
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   PetscCall(PetscLogStagePush(stages_.output));
+  bool ok = true;
+  if (!in_place_) PetscCall(Write(Out::Row, &ok));
   if (!restarted) {
-    PetscCall(Row());
-    PetscCall(Snapshot());
+    if (ok) PetscCall(Write(Out::Snapshot, &ok));
     history_.emplace_back(t_, diag_.front_x);
     nose_.emplace_back(t_, diag_.nose_x);
   }
   PetscCall(PetscLogStagePop());
+  if (!ok) {
+    PetscCall(Stop(EXIT_IO, io_error_, exit_code));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
   auto after = [](double t, double every) {
     return every > 0 ? (std::floor(t / every + 1e-9) + 1) * every : 1e300;
   };
@@ -514,8 +718,12 @@ PetscErrorCode Run::Main(int *exit_code) {
     int sig = g_signal, gsig = 0;
     PetscCallMPI(MPI_Allreduce(&sig, &gsig, 1, MPI_INT, MPI_MAX, comm_));
     if (gsig) {
-      if (row_step_ != step_) PetscCall(Row()); // the checkpointed step in diagnostics.csv too
-      PetscCall(CheckpointWrite());
+      if (row_step_ != step_) PetscCall(Write(Out::Row, &ok)); // the checkpointed step in diagnostics.csv too
+      if (ok) PetscCall(Write(Out::Checkpoint, &ok));
+      if (!ok) {
+        PetscCall(Stop(EXIT_IO, io_error_, exit_code));
+        PetscFunctionReturn(PETSC_SUCCESS);
+      }
       int code = gsig == SIGTERM ? EXIT_SIGTERM : EXIT_SIGINT;
       char msg[256];
       PetscCall(PetscSNPrintf(msg, sizeof msg,
@@ -525,8 +733,12 @@ PetscErrorCode Run::Main(int *exit_code) {
       PetscFunctionReturn(PETSC_SUCCESS);
     }
     if (opt_.max_steps > 0 && steps_this_run >= opt_.max_steps) {
-      if (row_step_ != step_) PetscCall(Row());
-      PetscCall(CheckpointWrite());
+      if (row_step_ != step_) PetscCall(Write(Out::Row, &ok));
+      if (ok) PetscCall(Write(Out::Checkpoint, &ok));
+      if (!ok) {
+        PetscCall(Stop(EXIT_IO, io_error_, exit_code));
+        PetscFunctionReturn(PETSC_SUCCESS);
+      }
       char msg[256];
       PetscCall(PetscSNPrintf(
           msg, sizeof msg, "stopped at -max_steps %lld (step %lld, t = %.6g s); checkpoint %s",
@@ -604,23 +816,31 @@ PetscErrorCode Run::Main(int *exit_code) {
     bool last = t_ >= scene_.t_end - eps;
     PetscCall(PetscLogStagePush(stages_.output));
     if (t_ >= next_diag_ - eps || last) {
-      PetscCall(Row());
+      PetscCall(Write(Out::Row, &ok));
       next_diag_ = after(t_, opt_.diagnostics_every);
     }
-    if (t_ >= next_out_ - eps || last) {
-      PetscCall(Snapshot());
+    if (ok && (t_ >= next_out_ - eps || last)) {
+      PetscCall(Write(Out::Snapshot, &ok));
       next_out_ = after(t_, opt_.output_every);
     }
-    if (t_ >= next_ckpt_ - eps || last) {
-      PetscCall(CheckpointWrite());
+    if (ok && (t_ >= next_ckpt_ - eps || last)) {
+      PetscCall(Write(Out::Checkpoint, &ok));
       next_ckpt_ = after(t_, opt_.checkpoint_every);
     }
     PetscCall(PetscLogStagePop());
+    if (!ok) {
+      PetscCall(Stop(EXIT_IO, io_error_, exit_code));
+      PetscFunctionReturn(PETSC_SUCCESS);
+    }
     PetscCall(Monitor(last));
   }
   if (!rank_ && csv_) std::fclose(csv_), csv_ = nullptr;
   double fr = FitFroude(history_, scene_, opt_.fit);
-  PetscCall(Summary(EXIT_DONE, "reached t_end"));
+  PetscCall(Summary(EXIT_DONE, "reached t_end", &ok));
+  if (!ok) {
+    PetscCall(Stop(EXIT_IO, "cannot write " + Path("summary.json") + " at the end", exit_code));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
   // The front and its Froude number where the scene has them (a density current; a dam break has no Froude
   // fit, a channel or a single fluid no front).
   char front[128] = "", froude[32] = "";
@@ -636,6 +856,9 @@ PetscErrorCode Run::Main(int *exit_code) {
 PetscErrorCode DriverRun(int *exit_code) {
   Run run;
   PetscFunctionBeginUser;
+  // HDF5 prints its error stack on every failed call (~90 lines on a full disk); the driver says in one line
+  // which file could not be written or read, and why.
+  H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
   PetscCall(run.Main(exit_code));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

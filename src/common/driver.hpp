@@ -12,6 +12,7 @@ enum ExitCode {
   EXIT_INPUT = 1,     // bad input (one line says which option)
   EXIT_NUMERICS = 2,  // NaN, diverged solve, CFL blow-up, collapsed dt: last good state written
   EXIT_MAX_STEPS = 3, // stopped at -max_steps as asked, checkpoint written
+  EXIT_IO = 4, // an output could not be written (disk full, unwritable): the previous checkpoint intact
   EXIT_SIGINT = 130,
   EXIT_SIGTERM = 143,
 };

@@ -1,6 +1,7 @@
 // The interface between the time driver and a method (DESIGN.md "Architecture"). The driver owns time, output
 // and failure; a method owns its discretisation. PETSc-style verbs: SetFromOptions, SetUp, Step, View.
 #pragma once
+#include "common/checkpoint.hpp"
 #include "common/output.hpp"
 #include "common/scene.hpp"
 #include <memory>
@@ -33,6 +34,12 @@ struct Diagnostics {
   std::vector<std::pair<std::string, PetscReal>> extra; // further CSV columns, fixed per method
 };
 
+// What a run will take, estimated from its options before anything is allocated [bytes, all ranks together].
+struct Footprint {
+  double memory = 0;   // resident memory of the method's state and solvers
+  double snapshot = 0; // one snapshot file
+};
+
 class Method {
 public:
   virtual ~Method() = default;
@@ -50,6 +57,10 @@ public:
   virtual PetscErrorCode Restart(PetscViewer h5) = 0;
   // Method keys of summary.json: "cells" or "particles", resolution, slots, ...
   virtual void Describe(Json *summary) const = 0;
+  // After SetFromOptions, before SetUp: the run's size from the scene and the method's options alone.
+  virtual Footprint Estimate(const Scene &scene) const = 0;
+  // After SetUp: the method's part of the run's definition (resolution, schemes, slots; checkpoint.hpp).
+  virtual void Define(Definition *def) const = 0;
   virtual std::vector<std::string> ConstructedEffects() const = 0;
 };
 

@@ -1,9 +1,16 @@
 #include "common/output.hpp"
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <sys/statvfs.h>
+#include <unistd.h>
 
 namespace dcflow {
 
@@ -20,6 +27,102 @@ PetscErrorCode MakeDir(MPI_Comm comm, const std::string &dir) {
   PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, comm));
   PetscCheck(ok, comm, PETSC_ERR_FILE_OPEN, "option -output_dir: cannot create folder '%s'", dir.c_str());
   PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode FolderLock::Acquire(MPI_Comm comm, const std::string &dir) {
+  PetscMPIInt rank;
+  char msg[1024] = "";
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  path_ = dir + "/.dcflow.lock";
+  if (!rank) {
+    char host[256] = "";
+    gethostname(host, sizeof host - 1);
+    for (int attempt = 0; attempt < 2 && !held_ && !msg[0]; ++attempt) {
+      const int fd = open(path_.c_str(), O_CREAT | O_EXCL | O_WRONLY, 0644);
+      if (fd >= 0) {
+        const std::string who = std::string(host) + " " + std::to_string((long)getpid()) + "\n";
+        held_ = write(fd, who.data(), who.size()) == (ssize_t)who.size();
+        close(fd);
+        if (!held_) std::snprintf(msg, sizeof msg, "option -output_dir: cannot write %s", path_.c_str());
+        break;
+      }
+      if (errno != EEXIST) {
+        std::snprintf(msg, sizeof msg, "option -output_dir: cannot create %s (%s)", path_.c_str(),
+                      std::strerror(errno));
+        break;
+      }
+      std::ifstream f(path_);
+      std::string h;
+      long pid = 0;
+      f >> h >> pid;
+      // A lock of this host whose process is gone was left by a run that died (a signal it could not catch,
+      // an MPI abort): take it over.
+      if (h == host && pid > 0 && kill((pid_t)pid, 0) != 0 && errno == ESRCH) {
+        std::fprintf(stderr,
+                     "dcflow: warning: %s was left by process %ld, which no longer runs: taken over\n",
+                     path_.c_str(), pid);
+        std::remove(path_.c_str());
+        continue;
+      }
+      std::snprintf(
+          msg, sizeof msg,
+          "option -output_dir: %s is in use by another run (process %ld on host %s, %s); wait for it "
+          "or choose another -output_dir%s",
+          dir.c_str(), pid, h.c_str(), path_.c_str(),
+          h == host ? "" : " (if that run is gone, remove the lock file)");
+    }
+  }
+  PetscCallMPI(MPI_Bcast(msg, sizeof msg, MPI_CHAR, 0, comm));
+  DcCheckInput(!msg[0], "%s", msg);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+void FolderLock::Release() {
+  if (held_) std::remove(path_.c_str());
+  held_ = false;
+}
+
+std::vector<std::string> RunFiles(const std::string &dir) {
+  static const char *const names[] = {"summary.json",  "diagnostics.csv", "snapshots.csv",
+                                      "snapshots.xmf", "checkpoint.h5",   "collapsed.h5"};
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (const auto &e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string n = e.path().filename().string(), ext = e.path().extension().string();
+    bool mine =
+        ext == ".tmp" || ext == ".png" || (n.rfind("snap_", 0) == 0 && (ext == ".h5" || ext == ".xmf"));
+    for (const char *k : names) mine = mine || n == k;
+    if (mine) out.push_back(n);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+double FreeDiskBytes(const std::string &path) {
+  struct statvfs st;
+  if (statvfs(path.c_str(), &st) != 0) return 0;
+  return (double)st.f_bavail * (double)st.f_frsize;
+}
+
+double NodeMemoryAvailable() {
+  double avail = 0;
+  std::ifstream f("/proc/meminfo");
+  std::string key;
+  double kb;
+  std::string unit;
+  while (f >> key >> kb >> unit)
+    if (key == "MemAvailable:") {
+      avail = kb * 1024;
+      break;
+    }
+  std::ifstream c("/sys/fs/cgroup/memory.max");
+  std::string lim;
+  if (c >> lim && lim != "max") {
+    const double l = std::atof(lim.c_str());
+    if (l > 0 && (avail == 0 || l < avail)) avail = l;
+  }
+  return avail;
 }
 
 PetscErrorCode AtomicCommit(MPI_Comm comm, const std::string &tmp, const std::string &final_path) {
@@ -48,6 +151,42 @@ PetscErrorCode WriteTextAtomic(MPI_Comm comm, const std::string &path, const std
   }
   PetscCallMPI(MPI_Bcast(&ok, 1, MPI_INT, 0, comm));
   PetscCheck(ok, comm, PETSC_ERR_FILE_WRITE, "cannot write %s", path.c_str());
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode WriteTextReserved(MPI_Comm comm, const std::string &path, const std::string &text, bool *ok) {
+  PetscMPIInt rank;
+  int good = 1;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (!rank) {
+    const std::string tmp = path + ".tmp";
+    {
+      std::ofstream f(tmp, std::ios::trunc);
+      f << text;
+      f.close();
+      good = f.good() && std::rename(tmp.c_str(), path.c_str()) == 0;
+    }
+    if (!good) {
+      std::remove(tmp.c_str());
+      // In place, within the blocks the file already has: the text, then blanks up to its old size.
+      std::error_code ec;
+      const auto size = std::filesystem::file_size(path, ec);
+      good = 0;
+      if (!ec && text.size() <= size) {
+        FILE *f = std::fopen(path.c_str(), "r+");
+        if (f) {
+          const std::string pad(size - text.size(), ' ');
+          good = std::fwrite(text.data(), 1, text.size(), f) == text.size() &&
+                 std::fwrite(pad.data(), 1, pad.size(), f) == pad.size();
+          good = (std::fclose(f) == 0) && good;
+        }
+      }
+      if (!good) std::remove(path.c_str());
+    }
+  }
+  PetscCallMPI(MPI_Bcast(&good, 1, MPI_INT, 0, comm));
+  *ok = good;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

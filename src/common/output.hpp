@@ -10,10 +10,36 @@
 namespace dcflow {
 
 PetscErrorCode MakeDir(MPI_Comm comm, const std::string &dir);
+
+// One run per output folder: rank 0 holds DIR/.dcflow.lock (host and pid of the holder) for the run's life.
+// A second run is refused (input error); the lock of a process that no longer runs on this host is taken over
+// with a warning. The destructor releases a lock this process holds.
+class FolderLock {
+public:
+  ~FolderLock() { Release(); }
+  PetscErrorCode Acquire(MPI_Comm comm, const std::string &dir);
+  void Release();
+
+private:
+  std::string path_;
+  bool held_ = false;
+};
+
+// The files of a run in dir (what dcflow and scripts/plot.py write there), by name, sorted.
+std::vector<std::string> RunFiles(const std::string &dir);
+
+// Bytes free for writing in the file system of path (0 when unknown), and the memory this node can give the
+// run [bytes]: MemAvailable, or the cgroup's limit if lower.
+double FreeDiskBytes(const std::string &path);
+double NodeMemoryAvailable();
 // Collective: rank 0 renames after every rank has closed its handles.
 PetscErrorCode AtomicCommit(MPI_Comm comm, const std::string &tmp, const std::string &final_path);
 // Collective: rank 0 writes text to path atomically.
 PetscErrorCode WriteTextAtomic(MPI_Comm comm, const std::string &path, const std::string &text);
+// Collective: as WriteTextAtomic, and where the file system has no room for the temporary copy (disk full),
+// overwrites path in place when text fits in its size (summary.json is reserved at the start for that) or
+// removes it: never a stale file. *ok = false when the text could not be written.
+PetscErrorCode WriteTextReserved(MPI_Comm comm, const std::string &path, const std::string &text, bool *ok);
 PetscErrorCode OpenHdf5(MPI_Comm comm, const std::string &path, PetscFileMode mode, PetscViewer *viewer);
 
 // Minimal ordered JSON object builder.

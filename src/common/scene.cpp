@@ -118,6 +118,31 @@ PetscErrorCode SceneFromOptions(Scene *s) {
   PetscCall(OptionRequireNonNegative("-ambient_rho", s->ambient.rho));
   PetscCall(OptionRequireNonNegative("-dense_nu", s->dense.nu));
   PetscCall(OptionRequireNonNegative("-ambient_nu", s->ambient.nu));
+  // Physically sane, not merely finite: beyond these g', t0 and the stable step lose their meaning (a 1e10 m
+  // channel made the pressure solve's set-up hang; 1e300 kg/m^3 collapsed the step to 1e-151 s).
+  const struct {
+    const char *name;
+    PetscReal v, lo, hi;
+    const char *range;
+  } sane[] = {{"-domain_lx", s->lx, 1e-6, 1e6, "1e-6 to 1e6 m"},
+              {"-domain_ly", s->ly, 1e-6, 1e6, "1e-6 to 1e6 m"},
+              {"-dense_rho", s->dense.rho, 1e-3, 1e5, "1e-3 to 1e5 kg/m^3"},
+              {"-dense_nu", s->dense.nu, 0, 1e2, "0 to 100 m^2/s"},
+              {"-ambient_nu", s->ambient.nu, 0, 1e2, "0 to 100 m^2/s"},
+              {"-gravity", s->gravity, 0, 1e4, "0 to 1e4 m/s^2"},
+              {"-gravity_x", std::fabs(s->gravity_x), 0, 1e4, "-1e4 to 1e4 m/s^2"},
+              {"-surface_tension_sigma", s->sigma, 0, 1e2, "0 to 100 N/m"},
+              {"-diffusion_kappa", s->kappa, 0, 1e2, "0 to 100 m^2/s"},
+              {"-t_end", s->t_end, 0, 1e9, "up to 1e9 s"}};
+  for (const auto &c : sane)
+    DcCheckInput(c.v >= c.lo && c.v <= c.hi, "option %s: %.6g lies outside the sane range, %s", c.name,
+                 (double)c.v, c.range);
+  DcCheckInput(s->ambient.rho == 0 || (s->ambient.rho >= 1e-3 && s->ambient.rho <= 1e5),
+               "option -ambient_rho: %.6g lies outside the sane range, 1e-3 to 1e5 kg/m^3 (or 0: void)",
+               (double)s->ambient.rho);
+  DcCheckInput(s->lx / s->ly <= 1e5 && s->ly / s->lx <= 1e5,
+               "options -domain_lx %.6g, -domain_ly %.6g: an aspect ratio above 1e5", (double)s->lx,
+               (double)s->ly);
   if (!s->effects.Has("viscosity")) s->dense.nu = s->ambient.nu = 0;
   if (s->effects.Has("gravity")) {
     PetscCall(OptionRequireNonNegative("-gravity", s->gravity));
@@ -229,11 +254,46 @@ PetscErrorCode SceneFromOptions(Scene *s) {
     s->column_width = x1 - x0;
   }
   if (s->gravity > 0 && s->TwoPhase()) {
+    DcCheckInput(
+        s->Void() || s->dense.rho - s->ambient.rho >= 1e-7 * s->ambient.rho,
+        "options -dense_rho %.9g and -ambient_rho %.9g: a density difference below 1e-7 of the ambient "
+        "makes g' and t0 meaningless",
+        (double)s->dense.rho, (double)s->ambient.rho);
     s->gprime = s->Void() ? s->gravity : s->gravity * (s->dense.rho - s->ambient.rho) / s->ambient.rho;
     s->t0 = std::sqrt(s->H / s->gprime);
     if (s->column_width > 0) s->T_scale = std::sqrt(2 * s->gravity / s->column_width);
   }
   PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+void SceneDefine(const Scene &s, Definition *d) {
+  d->Add("-scene", s.name);
+  d->Add("-domain_lx", s.lx);
+  d->Add("-domain_ly", s.ly);
+  for (int k = 0; k < 4; ++k) d->Add(std::string("-bc_") + side_names[k], bc_names[(int)s.bc[k]]);
+  d->Add("-effects", s.effects.Joined());
+  d->Add("-gravity", s.gravity);
+  d->Add("-gravity_x", s.gravity_x);
+  d->Add("-dense_rho", s.dense.rho);
+  d->Add("-dense_nu", s.dense.nu);
+  d->Add("-ambient_rho", s.ambient.rho);
+  d->Add("-ambient_nu", s.ambient.nu);
+  auto list = [](const std::vector<double> &v) {
+    std::string t;
+    char b[64];
+    for (double x : v) std::snprintf(b, sizeof b, "%s%.17g", t.empty() ? "" : ",", x), t += b;
+    return t.empty() ? std::string("none") : t;
+  };
+  std::vector<double> boxes, ellipses;
+  for (const auto &b : s.dense_regions) boxes.insert(boxes.end(), {b.x0, b.y0, b.x1, b.y1});
+  for (const auto &c : s.dense_circles) ellipses.insert(ellipses.end(), {c.cx, c.cy, c.r, c.ry});
+  d->Add("-dense_region", list(boxes));
+  d->Add("-dense_ellipse", list(ellipses)); // discs too, as ellipses of equal semi-axes
+  d->Add("-surface_tension_sigma", s.sigma);
+  d->Add("-diffusion_kappa", s.kappa);
+  d->Add("-initial_flow", flow_names[(int)s.initial_flow]);
+  d->Add("-initial_flow_u0", s.initial_u0);
+  d->Add("-length_scale", s.H);
 }
 
 } // namespace dcflow

@@ -2,6 +2,7 @@
 // time) and the scales derived from it. Read from the options database; every value validated with a message
 // that names the option.
 #pragma once
+#include "common/checkpoint.hpp"
 #include "common/effects.hpp"
 #include <array>
 #include <string>
@@ -67,5 +68,7 @@ struct Scene {
 
 // Reads and validates the scene options (prints their -help).
 PetscErrorCode SceneFromOptions(Scene *scene);
+// The scene's part of a run's definition (checkpoint.hpp): its name and every physical value.
+void SceneDefine(const Scene &scene, Definition *def);
 
 } // namespace dcflow

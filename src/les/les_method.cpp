@@ -41,6 +41,10 @@ public:
   PetscErrorCode Checkpoint(PetscViewer h5) override;
   PetscErrorCode Restart(PetscViewer h5) override;
   void Describe(Json *j) const override;
+  // Measured: ~730 B per cell resident at 1500 x 300 (the fields, their ghosts, the PPE matrix and
+  // BoomerAMG's hierarchy); a snapshot holds 8 doubles per cell.
+  Footprint Estimate(const Scene &) const override { return {800.0 * nx_ * ny_, 64.0 * nx_ * ny_}; }
+  void Define(Definition *d) const override;
   std::vector<std::string> ConstructedEffects() const override {
     std::vector<std::string> v;
     for (const auto &e : effects_) v.push_back(e->Name());
@@ -699,6 +703,20 @@ PetscErrorCode LesMethod::Restart(PetscViewer h5) {
     PetscCall(VecCopy(phase_->F, phase_->Fnew));
   }
   PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+void LesMethod::Define(Definition *d) const {
+  d->Add("-method", "les");
+  d->Add("-les_nx", std::to_string(nx_));
+  d->Add("-les_ny", std::to_string(ny_));
+  d->Add("-les_convection", convection_names[convection_]);
+  d->Add("-les_time", time_names[time_]);
+  d->Add("-les_sgs", sgs_names[sgs_]);
+  if (sgs_ == (PetscInt)SgsModel::Smagorinsky) d->Add("-les_sgs_cs", sgsm_.cs);
+  d->Add("-les_gradient", gradient_names[gradient_]);
+  d->Add("-les_viscous", viscous_names[viscous_]);
+  d->Add("-les_viscosity_mean", viscosity_mean_names[viscosity_mean_]);
+  d->Add("-les_vof_normal", normal_names[s_.vof_normal]);
 }
 
 void LesMethod::Describe(Json *j) const {

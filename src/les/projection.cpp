@@ -1,4 +1,5 @@
 #include "les/projection.hpp"
+#include "common/finite.hpp"
 #include "common/log.hpp"
 #include "common/options.hpp"
 #include "les/momentum.hpp"
@@ -128,6 +129,11 @@ PetscErrorCode Projection::Project(const LesGrid &g, Vec RHOl, PetscReal coef, V
   PetscCall(DMDAVecRestoreArrayRead(g.da, Vsl, &v));
   PetscCall(DMDAVecRestoreArrayRead(g.da, Usl, &u));
   if (ns_) PetscCall(MatNullSpaceRemove(ns_, b_));
+  PetscCall(SolveCheckFinite("pressure solve (ppe_)", A_, b_, P, x_, what));
+  if (!what->empty()) {
+    *ok = false;
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
 
   // Preconditioner reuse: keep the one built for an earlier density field while the iteration count stays
   // within -les_ppe_reuse_growth of its count when built; rebuild when it grows past that, and retry a failed

@@ -1,4 +1,5 @@
 #include "les/viscous_implicit.hpp"
+#include "common/finite.hpp"
 #include "common/log.hpp"
 #include "common/options.hpp"
 #include "les/momentum.hpp"
@@ -136,6 +137,12 @@ PetscErrorCode ImplicitViscous::Solve(const LesGrid &g, Vec MUl, Vec RHOl, Petsc
     PetscInt n;
     PetscCall(Assemble(g, MUl, RHOl, k, comp, X));
     PetscCall(VecCopy(X, x_));
+    PetscCall(SolveCheckFinite(comp ? "momentum solve (mom_, v)" : "momentum solve (mom_, u)", A_, b_, x_, X,
+                               what));
+    if (!what->empty()) {
+      *ok = false;
+      break;
+    }
     PetscCall(KSPSetOperators(ksp_, A_, A_));
     PetscCall(KSPSolve(ksp_, b_, x_));
     PetscCall(KSPGetConvergedReason(ksp_, &reason));

@@ -1,4 +1,5 @@
 #include "sph/ppe.hpp"
+#include "common/finite.hpp"
 #include "common/log.hpp"
 #include "common/options.hpp"
 #include <algorithm>
@@ -31,6 +32,7 @@ PetscErrorCode Ppe::Destroy() {
   PetscCall(MatDestroy(&A_));
   PetscCall(VecDestroy(&b_));
   PetscCall(VecDestroy(&x_));
+  PetscCall(VecDestroy(&w_));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -136,7 +138,9 @@ PetscErrorCode Ppe::Assemble(const Particles &P, const PpeSystem &s) {
   }
   PetscCall(VecDestroy(&b_));
   PetscCall(VecDestroy(&x_));
+  PetscCall(VecDestroy(&w_));
   PetscCall(MatCreateVecs(A_, &x_, &b_));
+  PetscCall(VecDuplicate(b_, &w_));
   PetscCall(PetscLogEventEnd(ev_asm_, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -178,6 +182,11 @@ PetscErrorCode Ppe::Solve(const Particles &P, const PpeSystem &s, std::vector<do
     MatNullSpace ns;
     PetscCall(MatGetNullSpace(A_, &ns));
     PetscCall(MatNullSpaceRemove(ns, b_));
+  }
+  PetscCall(SolveCheckFinite("pressure solve (ppe_)", A_, b_, x_, w_, what));
+  if (!what->empty()) {
+    *ok = false;
+    PetscFunctionReturn(PETSC_SUCCESS);
   }
   KSPConvergedReason reason;
   PetscCall(PetscLogEventBegin(ev_solve_, 0, 0, 0, 0));

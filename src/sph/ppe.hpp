@@ -73,7 +73,7 @@ public:
 private:
   KSP ksp_ = nullptr;
   Mat A_ = nullptr;
-  Vec b_ = nullptr, x_ = nullptr;
+  Vec b_ = nullptr, x_ = nullptr, w_ = nullptr; // w_: work (the finite check)
   PetscInt ksp_rows_ = -1;
   PetscLogEvent ev_asm_ = 0, ev_solve_ = 0;
   PetscErrorCode Assemble(const Particles &P, const PpeSystem &s);

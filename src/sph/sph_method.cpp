@@ -55,6 +55,8 @@ public:
   PetscErrorCode Checkpoint(PetscViewer h5) override;
   PetscErrorCode Restart(PetscViewer h5) override;
   void Describe(Json *j) const override;
+  Footprint Estimate(const Scene &scene) const override;
+  void Define(Definition *d) const override;
   std::vector<std::string> ConstructedEffects() const override { return effects_; }
 
 private:
@@ -1373,17 +1375,7 @@ PetscErrorCode SphMethod::Restart(PetscViewer h5) {
   PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "sph_acc_max", PETSC_REAL, NULL, &acc_max_));
   PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "sph_rebuilds", PETSC_INT, NULL, &rebuilds_));
   PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "sph_wall_crossings", PETSC_INT, NULL, &crossings_));
-  // Checkpoints from before the attribute carry no contrast: not checked.
   PetscBool has;
-  PetscCall(PetscViewerHDF5HasAttribute(h5, "/", "sph_density_contrast", &has));
-  if (has) {
-    double k;
-    PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "sph_density_contrast", PETSC_REAL, NULL, &k));
-    DcCheckInput(k == contrast_,
-                 "option -restart: the checkpoint ran -sph_density_contrast %.6g, this run %.6g (the fluids "
-                 "would change mid-run)",
-                 k, (double)contrast_);
-  }
   // Each only when this run computes it too (else a stale value would bound every step); checkpoints from
   // before them carry none (the restarted run's first step then without them).
   for (auto [name, val, on] : {std::tuple{"sph_nut_max", &nut_max_, sgs_ == 1},
@@ -1442,6 +1434,36 @@ PetscErrorCode SphMethod::Restart(PetscViewer h5) {
   DcCheckInput(ok, "option -restart: %s",
                what.c_str()); // re-partitioned, as the unbroken run's next step does
   PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// Measured: 2.5-3 kB per particle resident (the fields, lists, halo, the PPE matrix and its preconditioner);
+// a snapshot holds ~12 doubles per particle. Fluid particles fill the box (a void ambient: the dense
+// regions), wall particles -sph_wall_layers rows round it.
+Footprint SphMethod::Estimate(const Scene &s) const {
+  double area = s.lx * s.ly;
+  if (s.Void()) {
+    area = 0;
+    for (const auto &b : s.dense_regions) area += (b.x1 - b.x0) * (b.y1 - b.y0);
+    for (const auto &c : s.dense_circles) area += M_PI * c.r * c.ry;
+  }
+  const double n = area / (dx_ * dx_) + 2.0 * layers_ * (s.lx + s.ly) / dx_ + 4.0 * layers_ * layers_;
+  return {3200.0 * n, 100.0 * n};
+}
+
+void SphMethod::Define(Definition *d) const {
+  d->Add("-method", "sph");
+  d->Add("-sph_dx", ex_);
+  d->Add("-sph_h_factor", hfac_);
+  d->Add("-sph_kernel", kernel_names[kernel_]);
+  d->Add("-sph_pressure_gradient", grad_names[grad_]);
+  d->Add("-sph_buoyancy", buoyancy_names[buoyancy_]);
+  d->Add("-sph_pair_density", pair_names[pair_rho_]);
+  d->Add("-sph_density_contrast", contrast_);
+  d->Add("-sph_wall_layers", std::to_string(layers_));
+  d->Add("-sph_wall_pressure", wall_names[wallp_]);
+  d->Add("-sph_negative_pressure", negp_names[negp_]);
+  d->Add("-sph_sgs", sgs_names[sgs_]);
+  d->Add("-sph_wall_function", wallfn_names[wallfn_]);
 }
 
 void SphMethod::Describe(Json *j) const {
