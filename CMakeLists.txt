@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(dcflow LANGUAGES C CXX)
+project(dcflow VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -16,6 +16,8 @@ pkg_check_modules(PETSc REQUIRED IMPORTED_TARGET petsc>=3.18)
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5-openmpi)
 find_package(MPI REQUIRED COMPONENTS C CXX)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED) # Debian: nlohmann-json3-dev
+find_package(Git)
 
 add_subdirectory(src)
 

@@ -1,4 +1,17 @@
+# version_info.hpp: regenerated at every build (the commit may have changed), rewritten only when it differs.
+set(DCFLOW_VERSION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/common/version_info.hpp)
+add_custom_target(dcflow_version_info
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DGIT=${GIT_EXECUTABLE}
+          -DIN=${CMAKE_CURRENT_SOURCE_DIR}/common/version_info.hpp.in -DOUT=${DCFLOW_VERSION_HEADER}
+          -DDCFLOW_VERSION=${PROJECT_VERSION} -DDCFLOW_BUILD_TYPE=${CMAKE_BUILD_TYPE}
+          "-DDCFLOW_COMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+          -P ${PROJECT_SOURCE_DIR}/cmake/version_info.cmake
+  BYPRODUCTS ${DCFLOW_VERSION_HEADER}
+  COMMENT "dcflow version info"
+  VERBATIM)
+
 add_library(dcflow_core STATIC
+  common/version.cpp
   common/options.cpp
   common/scene.cpp
   common/effects.cpp
@@ -32,8 +45,10 @@ add_library(dcflow_core STATIC
   sph/viscosity.cpp
   sph/surface_tension.cpp
 )
-target_include_directories(dcflow_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dcflow_core PUBLIC PkgConfig::PETSc PkgConfig::HDF5 MPI::MPI_CXX Eigen3::Eigen)
+target_include_directories(dcflow_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_dependencies(dcflow_core dcflow_version_info)
+target_link_libraries(dcflow_core PUBLIC PkgConfig::PETSc PkgConfig::HDF5 MPI::MPI_CXX Eigen3::Eigen
+                      PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(dcflow_core PUBLIC DCFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(dcflow main.cpp)

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <nlohmann/json.hpp>
 
 namespace dcflow {
 
@@ -68,71 +69,60 @@ PetscErrorCode OpenHdf5(MPI_Comm comm, const std::string &path, PetscFileMode mo
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-std::string Json::Quote(const std::string &s) {
-  std::string o = "\"";
-  for (char c : s) {
-    switch (c) {
-    case '"':
-      o += "\\\"";
-      break;
-    case '\\':
-      o += "\\\\";
-      break;
-    case '\n':
-      o += "\\n";
-      break;
-    case '\t':
-      o += "\\t";
-      break;
-    default:
-      if ((unsigned char)c < 0x20) {
-        char b[8];
-        std::snprintf(b, sizeof b, "\\u%04x", c);
-        o += b;
-      } else
-        o += c;
-    }
-  }
-  return o + "\"";
+struct Json::Data {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+};
+Json::Json() : d_(std::make_unique<Data>()) {}
+Json::Json(const Json &o) : d_(std::make_unique<Data>(*o.d_)) {}
+Json &Json::operator=(const Json &o) {
+  *d_ = *o.d_;
+  return *this;
 }
+Json::~Json() = default;
 
+std::string Json::Quote(const std::string &s) {
+  return nlohmann::ordered_json(s).dump();
+}
 Json &Json::Str(const std::string &k, const std::string &v) {
-  return Raw(k, Quote(v));
+  d_->j[k] = v;
+  return *this;
 }
 Json &Json::Num(const std::string &k, double v) {
-  if (!std::isfinite(v)) return Raw(k, "null");
-  char b[64];
-  std::snprintf(b, sizeof b, "%.10g", v);
-  return Raw(k, b);
+  if (std::isfinite(v))
+    d_->j[k] = v;
+  else
+    d_->j[k] = nullptr;
+  return *this;
 }
 Json &Json::Int(const std::string &k, long long v) {
-  return Raw(k, std::to_string(v));
+  d_->j[k] = v;
+  return *this;
 }
 Json &Json::Bool(const std::string &k, bool v) {
-  return Raw(k, v ? "true" : "false");
+  d_->j[k] = v;
+  return *this;
 }
 Json &Json::Null(const std::string &k) {
-  return Raw(k, "null");
+  d_->j[k] = nullptr;
+  return *this;
 }
 Json &Json::Raw(const std::string &k, const std::string &json) {
-  for (auto &kv : items_)
-    if (kv.first == k) {
-      kv.second = json;
-      return *this;
-    }
-  items_.emplace_back(k, json);
+  auto v = nlohmann::ordered_json::parse(json, nullptr, false);
+  if (v.is_discarded()) v = json; // not JSON: kept as a string rather than thrown
+  d_->j[k] = std::move(v);
+  return *this;
+}
+Json &Json::Obj(const std::string &k, const Json &o) {
+  d_->j[k] = o.d_->j;
   return *this;
 }
 Json &Json::StrList(const std::string &k, const std::vector<std::string> &v) {
-  std::string s = "[";
-  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + Quote(v[i]);
-  return Raw(k, s + "]");
+  d_->j[k] = v;
+  return *this;
 }
 std::string Json::Text() const {
-  std::string s = "{";
-  for (size_t i = 0; i < items_.size(); ++i)
-    s += (i ? ", " : "") + Quote(items_[i].first) + ": " + items_[i].second;
-  return s + "}";
+  // Invalid UTF-8 (an option value, a path) is replaced, never thrown at the end of a run.
+  return d_->j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
 std::string XdmfSeries(const std::vector<XdmfEntry> &entries) {

@@ -4,6 +4,7 @@
 #include "common/compat.hpp"
 #include <petscviewerhdf5.h>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -16,22 +17,29 @@ PetscErrorCode AtomicCommit(MPI_Comm comm, const std::string &tmp, const std::st
 PetscErrorCode WriteTextAtomic(MPI_Comm comm, const std::string &path, const std::string &text);
 PetscErrorCode OpenHdf5(MPI_Comm comm, const std::string &path, PetscFileMode mode, PetscViewer *viewer);
 
-// Minimal ordered JSON object builder.
+// An ordered JSON object builder (nlohmann::ordered_json underneath): keys keep their first insertion order,
+// a repeated key replaces its value in place; Text() is indented by 2 with every double at full (round-trip)
+// precision.
 class Json {
 public:
+  Json();
+  Json(const Json &o);
+  Json &operator=(const Json &o);
+  ~Json();
   Json &Str(const std::string &key, const std::string &v);
   Json &Num(const std::string &key, double v); // NaN/inf are written as null
   Json &Int(const std::string &key, long long v);
   Json &Bool(const std::string &key, bool v);
   Json &Null(const std::string &key);
-  Json &Raw(const std::string &key, const std::string &json);
-  Json &Obj(const std::string &key, const Json &o) { return Raw(key, o.Text()); }
+  Json &Raw(const std::string &key, const std::string &json); // json: a valid JSON text
+  Json &Obj(const std::string &key, const Json &o);
   Json &StrList(const std::string &key, const std::vector<std::string> &v);
   std::string Text() const;
   static std::string Quote(const std::string &s);
 
 private:
-  std::vector<std::pair<std::string, std::string>> items_;
+  struct Data;
+  std::unique_ptr<Data> d_;
 };
 
 // The snapshot index: one XDMF temporal collection over the HDF5 files written so far.
