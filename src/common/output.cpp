@@ -1,4 +1,6 @@
 #include "common/output.hpp"
+#include "common/scene.hpp"
+#include "common/version.hpp"
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -132,7 +134,7 @@ std::string XdmfSeries(const std::vector<XdmfEntry> &entries) {
   for (const auto &e : entries) {
     std::string g = e.grid_xml;
     char tbuf[64];
-    std::snprintf(tbuf, sizeof tbuf, "<Time Value=\"%.10g\"/>\n", e.t);
+    std::snprintf(tbuf, sizeof tbuf, "<Time Value=\"%.17g\"/>\n", e.t);
     size_t pos = g.find('>');
     g.insert(pos + 2, tbuf);
     o << g;
@@ -141,39 +143,91 @@ std::string XdmfSeries(const std::vector<XdmfEntry> &entries) {
   return o.str();
 }
 
-std::string XdmfUniformGrid(const std::string &h5, PetscInt nx, PetscInt ny, double dx, double dy,
-                            const std::vector<std::string> &datasets) {
+// One <Attribute> over dataset path (dims: the dataset's shape; a vector's last dimension is its 3
+// components).
+static void XdmfAttribute(std::ostringstream &o, const std::string &h5, const std::string &path,
+                          const XdmfField &f, const char *center, const std::string &dims) {
+  o << "<Attribute Name=\"" << f.name << "\" AttributeType=\"" << (f.components == 3 ? "Vector" : "Scalar")
+    << "\" Center=\"" << center << "\">\n";
+  if (!f.legend.empty()) o << "<Information Name=\"legend\" Value=\"" << f.legend << "\"/>\n";
+  o << "<DataItem Format=\"HDF\" NumberType=\"Float\" Precision=\"8\" Dimensions=\"" << dims
+    << (f.components == 3 ? " 3" : "") << "\">" << h5 << ":/" << path << "</DataItem>\n</Attribute>\n";
+}
+
+PetscErrorCode CreateUniformNodes(MPI_Comm comm, PetscInt nx, PetscInt ny, double dx, double dy, DM *da,
+                                  Vec *xy) {
+  PetscScalar ***c;
+  PetscInt xs, ys, xm, ym;
+  PetscFunctionBeginUser;
+  PetscCall(DMDACreate2d(comm, DM_BOUNDARY_NONE, DM_BOUNDARY_NONE, DMDA_STENCIL_STAR, nx + 1, ny + 1,
+                         PETSC_DECIDE, PETSC_DECIDE, 2, 0, NULL, NULL, da));
+  PetscCall(DMSetUp(*da));
+  PetscCall(DMCreateGlobalVector(*da, xy));
+  PetscCall(PetscObjectSetName((PetscObject)*xy, kXdmfNodes));
+  PetscCall(DMDAGetCorners(*da, &xs, &ys, NULL, &xm, &ym, NULL));
+  PetscCall(DMDAVecGetArrayDOF(*da, *xy, &c));
+  for (PetscInt j = ys; j < ys + ym; ++j)
+    for (PetscInt i = xs; i < xs + xm; ++i) c[j][i][0] = i * dx, c[j][i][1] = j * dy;
+  PetscCall(DMDAVecRestoreArrayDOF(*da, *xy, &c));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+std::string XdmfUniformGrid(const std::string &h5, PetscInt nx, PetscInt ny,
+                            const std::vector<XdmfField> &cells) {
   std::ostringstream o;
-  o.precision(12);
   o << "<Grid Name=\"" << h5 << "\" GridType=\"Uniform\">\n"
-    << "<Topology TopologyType=\"2DCoRectMesh\" Dimensions=\"" << ny + 1 << " " << nx + 1 << "\"/>\n"
-    << "<Geometry GeometryType=\"ORIGIN_DXDY\">\n"
-    << "<DataItem Format=\"XML\" NumberType=\"Float\" Dimensions=\"2\">0 0</DataItem>\n"
-    << "<DataItem Format=\"XML\" NumberType=\"Float\" Dimensions=\"2\">" << dy << " " << dx << "</DataItem>\n"
+    << "<Topology TopologyType=\"2DSMesh\" Dimensions=\"" << ny + 1 << " " << nx + 1 << "\"/>\n"
+    << "<Geometry GeometryType=\"XY\">\n"
+    << "<DataItem Format=\"HDF\" NumberType=\"Float\" Precision=\"8\" Dimensions=\"" << ny + 1 << " "
+    << nx + 1 << " 2\">" << h5 << ":/" << kXdmfNodes << "</DataItem>\n"
     << "</Geometry>\n";
-  for (const auto &d : datasets)
-    o << "<Attribute Name=\"" << d << "\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
-      << "<DataItem Format=\"HDF\" NumberType=\"Float\" Precision=\"8\" Dimensions=\"" << ny << " " << nx
-      << "\">" << h5 << ":/" << d << "</DataItem>\n</Attribute>\n";
+  const std::string dims = std::to_string(ny) + " " + std::to_string(nx);
+  for (const auto &f : cells) XdmfAttribute(o, h5, f.name, f, "Cell", dims);
   o << "</Grid>\n";
   return o.str();
 }
 
-std::string XdmfParticles(const std::string &h5, PetscInt n, const std::vector<std::string> &datasets) {
+std::string XdmfParticles(const std::string &h5, PetscInt n, const std::vector<XdmfField> &points) {
   std::ostringstream o;
+  const std::string dims = std::to_string(n);
   o << "<Grid Name=\"" << h5 << "\" GridType=\"Uniform\">\n"
-    << "<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n"
-    << "<Geometry GeometryType=\"X_Y\">\n";
-  for (const char *c : {"x", "y"})
-    o << "<DataItem Format=\"HDF\" NumberType=\"Float\" Precision=\"8\" Dimensions=\"" << n << "\">" << h5
-      << ":/particles/" << c << "</DataItem>\n";
-  o << "</Geometry>\n";
-  for (const auto &d : datasets)
-    o << "<Attribute Name=\"" << d << "\" AttributeType=\"Scalar\" Center=\"Node\">\n"
-      << "<DataItem Format=\"HDF\" NumberType=\"Float\" Precision=\"8\" Dimensions=\"" << n << "\">" << h5
-      << ":/particles/" << d << "</DataItem>\n</Attribute>\n";
+    << "<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\">\n"
+    << "<DataItem Format=\"HDF\" NumberType=\"Int\" Precision=\"" << sizeof(PetscInt) << "\" Dimensions=\""
+    << n << "\">" << h5 << ":/particles/vertex</DataItem>\n"
+    << "</Topology>\n"
+    << "<Geometry GeometryType=\"XY\">\n"
+    << "<DataItem Format=\"HDF\" NumberType=\"Float\" Precision=\"8\" Dimensions=\"" << n << " 2\">" << h5
+    << ":/particles/xy</DataItem>\n"
+    << "</Geometry>\n";
+  for (const auto &f : points) XdmfAttribute(o, h5, "particles/" + f.name, f, "Node", dims);
   o << "</Grid>\n";
   return o.str();
+}
+
+PetscErrorCode WriteDatasetInfo(PetscViewer h5, const std::string &path, const char *units,
+                                const char *legend) {
+  PetscFunctionBeginUser;
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, path.c_str(), "units", PETSC_STRING, units));
+  if (legend) PetscCall(PetscViewerHDF5WriteAttribute(h5, path.c_str(), "legend", PETSC_STRING, legend));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode WriteFileInfo(PetscViewer h5, const char *method, const Scene &scene) {
+  const BuildInfo &b = Build();
+  const PetscInt dirty = b.git_dirty;
+  PetscFunctionBeginUser;
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "method", PETSC_STRING, method));
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "scene", PETSC_STRING, scene.name.c_str()));
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "dcflow_version", PETSC_STRING, b.version.c_str()));
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "git_commit", PETSC_STRING, b.git_commit.c_str()));
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "git_dirty", PETSC_INT, &dirty));
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "build_type", PETSC_STRING, b.build_type.c_str()));
+  // The driver's "time" and "step" attributes: an attribute cannot carry its own.
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "time_units", PETSC_STRING, "s"));
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "domain_lx", PETSC_REAL, &scene.lx));
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "domain_ly", PETSC_REAL, &scene.ly));
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "length_units", PETSC_STRING, "m"));
+  PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 } // namespace dcflow

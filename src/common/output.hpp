@@ -2,6 +2,7 @@
 // diagnostics CSV, a small JSON writer for summary.json, HDF5 viewers and the XDMF index of the snapshots.
 #pragma once
 #include "common/compat.hpp"
+#include <petscdmda.h>
 #include <petscviewerhdf5.h>
 #include <cstdio>
 #include <memory>
@@ -49,10 +50,37 @@ struct XdmfEntry {
 };
 std::string XdmfSeries(const std::vector<XdmfEntry> &entries);
 
-// XDMF <Grid> for cell-centred scalar datasets of shape (ny, nx) on a uniform grid.
-std::string XdmfUniformGrid(const std::string &h5file, PetscInt nx, PetscInt ny, double dx, double dy,
-                            const std::vector<std::string> &datasets);
-// XDMF <Grid> for particles: datasets "particles/x", "particles/y" and scalars of length n.
-std::string XdmfParticles(const std::string &h5file, PetscInt n, const std::vector<std::string> &datasets);
+// One XDMF attribute: a dataset of the grid's shape (a vector: shape + (3,)); integer codes carry a legend
+// ("0 fluid, 1 wall left, ...") as an <Information Name="legend"> element (and the HDF5 "legend" attribute).
+struct XdmfField {
+  std::string name;   // the dataset (relative to the grid's group) and the array name ParaView shows
+  int components = 1; // 1 (scalar) or 3 (vector)
+  std::string legend = {};
+};
+
+// The dataset of a uniform grid's node coordinates, shape (ny + 1, nx + 1, 2) [m]. XDMF's 2DCoRectMesh puts a
+// 2D grid in ParaView's YZ plane, and its 3DCoRectMesh with one node layer in z loses the cell data under the
+// XDMF (version 2) reader: node coordinates (2DSMesh, XY) place the grid in XY under both readers.
+inline constexpr const char *kXdmfNodes = "xy";
+// The node coordinates of a uniform nx x ny cell grid from the origin: a dof-2 DMDA over its nodes and a Vec
+// named kXdmfNodes (VecView writes it as (ny + 1, nx + 1, 2)).
+PetscErrorCode CreateUniformNodes(MPI_Comm comm, PetscInt nx, PetscInt ny, double dx, double dy, DM *da,
+                                  Vec *xy);
+// XDMF <Grid> for cell-centred datasets of shape (ny, nx) on a uniform grid with its nodes at kXdmfNodes.
+std::string XdmfUniformGrid(const std::string &h5file, PetscInt nx, PetscInt ny,
+                            const std::vector<XdmfField> &cells);
+// XDMF <Grid> for n particles: positions "particles/xy" (n, 2), vertex numbers "particles/vertex" (PetscInt,
+// 0..n-1: the Xdmf3 reader needs an explicit Polyvertex connectivity) and the point datasets
+// "particles/<name>".
+std::string XdmfParticles(const std::string &h5file, PetscInt n, const std::vector<XdmfField> &points);
+
+// HDF5 attributes of one dataset (absolute path): "units" (SI, "1" for a number) and, for integer codes,
+// "legend".
+PetscErrorCode WriteDatasetInfo(PetscViewer h5, const std::string &path, const char *units,
+                                const char *legend = nullptr);
+struct Scene;
+// The snapshot file's root attributes: method, scene, dcflow_version, git_commit, git_dirty, build_type,
+// time_units, domain_lx, domain_ly, length_units.
+PetscErrorCode WriteFileInfo(PetscViewer h5, const char *method, const Scene &scene);
 
 } // namespace dcflow

@@ -65,6 +65,11 @@ private:
   PetscLogEvent ev_conv_ = 0;
   PetscInt mom_its_ = 0;
   bool setup_ = false;
+  // Snapshot only (made at the first): the node coordinates, dof 2 on the (nx + 1) x (ny + 1) nodes, and the
+  // cell-centred velocity, dof 3 (u, v, 0: ParaView's vectors have 3 components) with the grid's ownership.
+  DM node_da_ = nullptr, vel_da_ = nullptr;
+  Vec Xy_ = nullptr, Vel_ = nullptr;
+  PetscErrorCode SnapshotSetUp();
 
   PetscErrorCode Destroy();
   PetscErrorCode InitialTaylorGreen();
@@ -244,6 +249,10 @@ PetscErrorCode LesMethod::Destroy() {
         &Nu_,    &Nv_,    &Pn_,       &W_,        &s_.Ul,       &s_.Vl,       &s_.Pl,     &s_.RHOl,  &s_.MUl,
         &Ub_[0], &Ub_[1], &Ubnew_[0], &Ubnew_[1], &s_.g.Ubl[0], &s_.g.Ubl[1], &Ubold_[0], &Ubold_[1]})
     PetscCall(VecDestroy(v));
+  PetscCall(VecDestroy(&Xy_));
+  PetscCall(VecDestroy(&Vel_));
+  PetscCall(DMDestroy(&node_da_));
+  PetscCall(DMDestroy(&vel_da_));
   PetscCall(s_.g.Destroy());
   setup_ = false;
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -632,12 +641,27 @@ PetscErrorCode LesMethod::Diagnose(Diagnostics *d) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode LesMethod::WriteSnapshot(PetscViewer h5, const std::string &name, std::string *xdmf) {
+PetscErrorCode LesMethod::SnapshotSetUp() {
+  const LesGrid &g = s_.g;
   PetscFunctionBeginUser;
+  if (Xy_) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(CreateUniformNodes(PETSC_COMM_WORLD, g.nx, g.ny, g.dx, g.dy, &node_da_, &Xy_));
+  PetscCall(DMDACreateCompatibleDMDA(g.da, 3, &vel_da_));
+  PetscCall(DMCreateGlobalVector(vel_da_, &Vel_));
+  PetscCall(PetscObjectSetName((PetscObject)Vel_, "velocity"));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode LesMethod::WriteSnapshot(PetscViewer h5, const std::string &name, std::string *xdmf) {
+  const LesGrid &g = s_.g;
+  PetscFunctionBeginUser;
+  PetscCall(SnapshotSetUp());
   PetscCall(s_.g.FillVelocityGhosts(s_.U, s_.V, s_.Ul, s_.Vl));
   PetscCall(Properties(phase_ ? phase_->F : nullptr));
+  PetscCall(WriteFileInfo(h5, Name(), *s_.scene));
+  PetscCall(VecView(Xy_, h5));
   // rho from the ghosted cell density (owned part), then the rest.
-  PetscCall(DMLocalToGlobal(s_.g.da, s_.RHOl, INSERT_VALUES, W_));
+  PetscCall(DMLocalToGlobal(g.da, s_.RHOl, INSERT_VALUES, W_));
   PetscCall(PetscObjectSetName((PetscObject)W_, "rho"));
   PetscCall(VecView(W_, h5));
   if (phase_)
@@ -647,14 +671,30 @@ PetscErrorCode LesMethod::WriteSnapshot(PetscViewer h5, const std::string &name,
     PetscCall(PetscObjectSetName((PetscObject)W_, "f"));
     PetscCall(VecView(W_, h5));
   }
-  PetscCall(CellCentred(W_, 0));
-  PetscCall(PetscObjectSetName((PetscObject)W_, "u"));
-  PetscCall(VecView(W_, h5));
-  PetscCall(CellCentred(W_, 1));
-  PetscCall(PetscObjectSetName((PetscObject)W_, "v"));
-  PetscCall(VecView(W_, h5));
+  PetscCall(VecSet(Vel_, 0));
+  for (int c = 0; c < 2; ++c) {
+    PetscCall(CellCentred(W_, c));
+    PetscCall(PetscObjectSetName((PetscObject)W_, c ? "v" : "u"));
+    PetscCall(VecView(W_, h5));
+    PetscCall(VecStrideScatter(W_, c, Vel_, INSERT_VALUES));
+  }
+  PetscCall(VecView(Vel_, h5));
   PetscCall(VecView(s_.P, h5));
-  *xdmf = XdmfUniformGrid(name, s_.g.nx, s_.g.ny, s_.g.dx, s_.g.dy, {"rho", "f", "u", "v", "p"});
+  const char *pdesc = s_.scene->effects.Has("gravity")
+                          ? "pressure less the ambient fluid's hydrostatic part, at cell centres"
+                          : "pressure at cell centres";
+  for (auto [d, units, what] :
+       {std::tuple{kXdmfNodes, "m", "node coordinates (x, y), x fastest"},
+        std::tuple{"rho", "kg/m^3", "density at cell centres"},
+        std::tuple{"f", "1", "dense fluid volume fraction of the cell"},
+        std::tuple{"u", "m/s", "x velocity at cell centres"},
+        std::tuple{"v", "m/s", "y velocity at cell centres"},
+        std::tuple{"velocity", "m/s", "(u, v, 0) at cell centres"}, std::tuple{"p", "Pa", pdesc}}) {
+    PetscCall(WriteDatasetInfo(h5, std::string("/") + d, units));
+    PetscCall(
+        PetscViewerHDF5WriteAttribute(h5, (std::string("/") + d).c_str(), "description", PETSC_STRING, what));
+  }
+  *xdmf = XdmfUniformGrid(name, g.nx, g.ny, {{"rho"}, {"f"}, {"u"}, {"v"}, {"p"}, {"velocity", 3}});
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

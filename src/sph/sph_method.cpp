@@ -1324,10 +1324,49 @@ PetscErrorCode SphMethod::WriteFields(PetscViewer h5, const char *group, bool ch
 }
 
 PetscErrorCode SphMethod::WriteSnapshot(PetscViewer h5, const std::string &name, std::string *xdmf) {
+  static const char *const kind_legend = "0 fluid, 1 wall left, 2 wall right, 3 wall bottom, 4 wall top";
+  static const char *const phase_legend = "0 dense fluid, 1 ambient fluid (one-fluid scene: 1, free-surface "
+                                          "scene: 0); a wall particle: the fluid "
+                                          "beside it";
   PetscFunctionBeginUser;
+  const PetscInt n = P_.n_own;
+  PetscCall(WriteFileInfo(h5, Name(), *scene_));
   PetscCall(WriteFields(h5, "/particles", false));
-  std::vector<std::string> fields = {"u", "v", "p", "rho", "phase", "kind", "id"};
-  if (surface_tension_) fields.push_back("kappa");
+  // For ParaView (XdmfParticles): positions (n, 2), the velocity as a 3-vector and the vertex numbers.
+  std::vector<double> xy(2 * n), vel(3 * n);
+  for (PetscInt a = 0; a < n; ++a) {
+    xy[2 * a] = P_.x[a], xy[2 * a + 1] = P_.y[a];
+    vel[3 * a] = P_.u[a], vel[3 * a + 1] = P_.v[a], vel[3 * a + 2] = 0;
+  }
+  PetscInt first = 0;
+  PetscCallMPI(MPI_Exscan(&n, &first, 1, MPIU_INT, MPI_SUM, P_.comm));
+  IS vertex;
+  PetscCall(ISCreateStride(P_.comm, n, first, 1, &vertex));
+  PetscCall(ISToGeneral(vertex));
+  PetscCall(PetscObjectSetName((PetscObject)vertex, "vertex"));
+  PetscCall(PetscViewerHDF5PushGroup(h5, "/particles"));
+  for (auto [field, bs, data] : {std::tuple{"xy", 2, xy.data()}, std::tuple{"velocity", 3, vel.data()}}) {
+    Vec w;
+    PetscCall(VecCreateMPIWithArray(P_.comm, bs, bs * n, PETSC_DECIDE, data, &w));
+    PetscCall(PetscObjectSetName((PetscObject)w, field));
+    PetscCall(VecView(w, h5));
+    PetscCall(VecDestroy(&w));
+  }
+  PetscCall(ISView(vertex, h5));
+  PetscCall(PetscViewerHDF5PopGroup(h5));
+  PetscCall(ISDestroy(&vertex));
+  std::vector<std::tuple<const char *, const char *, const char *>> info = {
+      {"x", "m", nullptr},        {"y", "m", nullptr},        {"xy", "m", nullptr},
+      {"u", "m/s", nullptr},      {"v", "m/s", nullptr},      {"velocity", "m/s", nullptr},
+      {"p", "Pa", nullptr},       {"rho", "kg/m^3", nullptr}, {"phase", "1", phase_legend},
+      {"kind", "1", kind_legend}, {"id", "1", nullptr},       {"vertex", "1", nullptr}};
+  if (surface_tension_) info.emplace_back("kappa", "1/m", nullptr);
+  for (auto [d, units, legend] : info)
+    PetscCall(WriteDatasetInfo(h5, std::string("/particles/") + d, units, legend));
+  std::vector<XdmfField> fields = {
+      {"u"},  {"v"},          {"p"}, {"rho"}, {"phase", 1, phase_legend}, {"kind", 1, kind_legend},
+      {"id"}, {"velocity", 3}};
+  if (surface_tension_) fields.push_back({"kappa"});
   *xdmf = XdmfParticles(name, P_.Global(), fields);
   PetscFunctionReturn(PETSC_SUCCESS);
 }

@@ -47,9 +47,21 @@ int main(int argc, char **argv) {
   PetscCall(VecNorm(b, NORM_INFINITY, &diff));
   CHECK_NEAR(diff, 0, 0);
   CHECK_NEAR(t2, 1.5, 0);
-  // XDMF: the grid names the dataset with the cell dimensions (ny nx) and the node topology (ny+1 nx+1).
-  const std::string g = XdmfUniformGrid("f.h5", nx, ny, 0.1, 0.2, {"field"});
+  // XDMF: the grid names the dataset with the cell dimensions (ny nx) and the node coordinates (ny+1 nx+1 2),
+  // written by CreateUniformNodes as LesMethod writes them.
+  {
+    DM nodes;
+    Vec xy;
+    PetscCall(CreateUniformNodes(PETSC_COMM_WORLD, nx, ny, 0.1, 0.2, &nodes, &xy));
+    PetscCall(OpenHdf5(PETSC_COMM_WORLD, file, FILE_MODE_APPEND, &h5));
+    PetscCall(VecView(xy, h5));
+    PetscCall(PetscViewerDestroy(&h5));
+    PetscCall(VecDestroy(&xy));
+    PetscCall(DMDestroy(&nodes));
+  }
+  const std::string g = XdmfUniformGrid("f.h5", nx, ny, {{"field"}});
   CHECK(g.find("Dimensions=\"12 38\"") != std::string::npos);
+  CHECK(g.find("Dimensions=\"12 38 2\">f.h5:/xy") != std::string::npos);
   CHECK(g.find("Dimensions=\"11 37\">f.h5:/field") != std::string::npos);
   const std::string series = XdmfSeries({{0.5, g}, {1.0, g}});
   CHECK(series.find("<Time Value=\"0.5\"/>") != std::string::npos);
@@ -76,9 +88,25 @@ int main(int argc, char **argv) {
       PetscCall(VecView(w, ph5));
       PetscCall(VecDestroy(&w));
     }
+    // The positions as (n, 2) and the vertex numbers 0..n-1 (an IS: integers), as SphMethod writes them.
+    std::vector<PetscScalar> pxy(2 * nloc);
+    for (PetscInt k = 0; k < nloc; ++k) pxy[2 * k] = px[k], pxy[2 * k + 1] = py[k];
+    Vec w;
+    PetscCall(VecCreateMPIWithArray(PETSC_COMM_WORLD, 2, 2 * nloc, PETSC_DECIDE, pxy.data(), &w));
+    PetscCall(PetscObjectSetName((PetscObject)w, "xy"));
+    PetscCall(VecView(w, ph5));
+    PetscCall(VecDestroy(&w));
+    PetscInt first = 0;
+    PetscCallMPI(MPI_Exscan(&nloc, &first, 1, MPIU_INT, MPI_SUM, PETSC_COMM_WORLD));
+    IS vertex;
+    PetscCall(ISCreateStride(PETSC_COMM_WORLD, nloc, first, 1, &vertex));
+    PetscCall(ISToGeneral(vertex));
+    PetscCall(PetscObjectSetName((PetscObject)vertex, "vertex"));
+    PetscCall(ISView(vertex, ph5));
+    PetscCall(ISDestroy(&vertex));
     PetscCall(PetscViewerHDF5PopGroup(ph5));
     PetscCall(PetscViewerDestroy(&ph5));
-    const std::string pg = XdmfParticles("p.h5", ntot, {"rho"});
+    const std::string pg = XdmfParticles("p.h5", ntot, {{"rho"}});
     CHECK(pg.find("NumberOfElements=\"" + std::to_string(ntot) + "\"") != std::string::npos);
     PetscCall(
         WriteTextAtomic(PETSC_COMM_WORLD, std::string(dir) + "/particles.xmf", XdmfSeries({{0.0, pg}})));
