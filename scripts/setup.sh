@@ -3,7 +3,9 @@
 set -euo pipefail
 pkgs=(build-essential cmake pkg-config git clang-format
       petsc-dev libopenmpi-dev openmpi-bin libhdf5-openmpi-dev libeigen3-dev
-      python3 python3-numpy python3-matplotlib python3-h5py)
+      nlohmann-json3-dev
+      python3 python3-numpy python3-matplotlib python3-h5py
+      paraview python3-paraview) # pvbatch: the output tests open the snapshots in ParaView
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

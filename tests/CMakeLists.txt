@@ -141,12 +141,17 @@ dcflow_test(restart_les_n2 "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLOW}
 dcflow_test(restart_les_2to1 "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 2
             --n2 1 --steps 40 --rtol 1e-6 --out ${CMAKE_CURRENT_BINARY_DIR}/restart_les21 -- ${LOCK})
 
-# --- output: the XDMF index names datasets that exist, with their shapes ------------------------------------------
+# --- output: the XDMF index names datasets that exist, with their shapes, units and provenance; ParaView opens it ---
 dcflow_test(output_les_run mpi2 ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 2
             --out ${CMAKE_CURRENT_BINARY_DIR}/output_les -- ${LOCK} -t_end 2 -output_every 0.5)
-dcflow_test(output_les_xdmf unit ${DCTEST} xdmf ${CMAKE_CURRENT_BINARY_DIR}/output_les)
+dcflow_test(output_les_xdmf unit ${DCTEST} xdmf ${CMAKE_CURRENT_BINARY_DIR}/output_les --metadata)
+# Both ParaView 5.11 readers (XDMFReader, Xdmf3ReaderS) under pvbatch: the grid in the XY plane (the lock
+# exchange's 2 x 0.2 m box), counts, arrays, the velocity as 3 components, the times (issue 33: the grid was in the
+# YZ plane). Skipped (exit 77) where pvbatch is missing. The ISPH's twin is in sph/sph.cmake.
+dcflow_test(output_les_paraview unit ${DCTEST} paraview ${CMAKE_CURRENT_BINARY_DIR}/output_les --lx 2 --ly 0.2)
 set_tests_properties(output_les_run PROPERTIES FIXTURES_SETUP les_output)
-set_tests_properties(output_les_xdmf PROPERTIES FIXTURES_REQUIRED les_output)
+set_tests_properties(output_les_xdmf output_les_paraview PROPERTIES FIXTURES_REQUIRED les_output)
+set_tests_properties(output_les_paraview PROPERTIES SKIP_RETURN_CODE 77)
 
 # --- validation: lock exchange, coarse (the paper's grid runs in bench/) ----------------------------------------
 # Fr = U / sqrt(g'H) in [0.40, 0.50]: energy-conserving theory gives 0.5 (Benjamin 1968; Shin, Dalziel & Linden

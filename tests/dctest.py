@@ -12,8 +12,17 @@
       The -log_view events of a run: an effect that is not listed registers no event (costs nothing).
   dctest.py signal --dcflow BIN --mpiexec M -n N --out DIR -- OPTIONS ...
       SIGTERM during a run: exit 143, a checkpoint, and that checkpoint restarts.
-  dctest.py xdmf DIR
-      Every DataItem of DIR/snapshots.xmf names an existing HDF5 dataset with the stated dimensions.
+  dctest.py xdmf DIR [--file F] [--metadata]
+      Every DataItem of DIR/snapshots.xmf names an existing HDF5 dataset with the stated dimensions; each grid's
+      geometry is one XY/XYZ array (not X_Y, which crashes ParaView's Xdmf3 reader; no 2DCoRectMesh, which
+      ParaView puts in the YZ plane); a Polyvertex topology has its connectivity; times increase. --metadata:
+      every dataset has a 'units' attribute, integer codes (kind, phase) a 'legend', and every snapshot file the
+      root attributes method, scene, dcflow_version, git_commit.
+  dctest.py paraview DIR --lx LX --ly LY
+      Opens DIR/snapshots.xmf in ParaView (pvbatch) with both readers, XDMFReader and Xdmf3ReaderS, and checks
+      against the HDF5 files: the time values, bounds (x in [0, LX], y in [0, LY], z = 0; ISPH: the fluid
+      particles), point and cell counts, array names, the velocity as 3 components, values in place (cell
+      centres / particle positions). Exits 77 (ctest's SKIP_RETURN_CODE) when pvbatch is not installed.
   dctest.py run --dcflow BIN --mpiexec M -n N --out DIR [--expect KEY=LO,HI ...] [--exit N] -- OPTIONS ...
       Runs and checks summary.json keys (dotted for nested) and diagnostics columns (diag.COL.max / .min /
       .last / .relchange) against bounds.
@@ -146,11 +155,149 @@ def cmd_xdmf(a):
             shape = tuple(s for s in h[dset].shape if s != 1) or (1,)
             if shape != tuple(s for s in dims if s != 1):
                 fail(f"{fname}:{dset} has shape {h[dset].shape}, XDMF says {dims}")
+            if a.metadata and "units" not in h[dset].attrs:
+                fail(f"{fname}:{dset} has no 'units' attribute")
+    grids = [g for g in root.iter("Grid") if g.get("GridType") == "Uniform"]
+    for g in grids:
+        topo, geo = g.find("Topology"), g.find("Geometry")
+        if topo is None or geo is None:
+            fail(f"grid {g.get('Name')} lacks a Topology or Geometry")
+        if geo.get("GeometryType") not in ("XY", "XYZ"):
+            fail(f"grid {g.get('Name')}: GeometryType {geo.get('GeometryType')} (ParaView's Xdmf3 reader needs "
+                 "one XY or XYZ array; X_Y crashes it)")
+        if topo.get("TopologyType") == "2DCoRectMesh":
+            fail(f"grid {g.get('Name')}: a 2DCoRectMesh lands in ParaView's YZ plane")
+        if topo.get("TopologyType") == "Polyvertex" and topo.find("DataItem") is None:
+            fail(f"grid {g.get('Name')}: a Polyvertex without connectivity has no cells under the Xdmf3 reader")
+        for at in g.iter("Attribute"):
+            leg = [i for i in at.iter("Information") if i.get("Name") == "legend"]
+            if a.metadata and at.get("Name") in ("kind", "phase") and not leg:
+                fail(f"grid {g.get('Name')}: attribute {at.get('Name')} has no legend")
+    if a.metadata:
+        for fname in sorted({e.text.strip().split(":")[0] for e in items}):
+            with h5py.File(os.path.join(a.dir, fname), "r") as h:
+                miss = [k for k in ("method", "scene", "dcflow_version", "git_commit", "time") if k not in h.attrs]
+                if miss:
+                    fail(f"{fname}: no root attribute {', '.join(miss)}")
+                for k in ("kind", "phase"):
+                    if f"particles/{k}" in h and "legend" not in h[f"particles/{k}"].attrs:
+                        fail(f"{fname}: particles/{k} has no 'legend' attribute")
     times = [float(t.get("Value")) for t in root.iter("Time")]
     if times != sorted(times):
         fail("XDMF times are not increasing")
-    print(f"{len(items)} data items in {len(times)} steps check out")
+    print(f"{len(items)} data items in {len(grids)} grids, {len(times)} steps check out")
     ok()
+
+
+def cmd_paraview(a):
+    """Each reader's view of the snapshots (tests/paraview/pv_extract.py under pvbatch) against the HDF5 files."""
+    pvbatch = shutil.which("pvbatch")
+    if not pvbatch:
+        print("SKIP: pvbatch not found (Debian: apt-get install paraview python3-paraview, or scripts/setup.sh)")
+        sys.exit(77)
+    import h5py, numpy as np
+    d = os.path.abspath(a.dir)
+    snaps = [r["file"] for r in csv.DictReader(open(os.path.join(d, "snapshots.csv")))]
+    script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "paraview", "pv_extract.py")
+    tol = 1e-9
+    n = 0
+    problems = []
+    import tempfile
+    with tempfile.TemporaryDirectory() as tmp:
+        for reader in ("XDMFReader", "Xdmf3ReaderS"):
+            try:
+                n += paraview_reader(reader, pvbatch, script, d, snaps, a.lx, a.ly, tol, tmp)
+            except Problem as e:
+                print("FAIL:", e)
+                problems.append(str(e))
+    if problems:
+        print(f"0 passed, {len(problems)} failed")
+        sys.exit(1)
+    ok(n)
+
+
+class Problem(Exception):
+    pass
+
+
+def paraview_reader(reader, pvbatch, script, d, snaps, lx, ly, tol, tmp):
+    """One reader's checks (raises Problem); returns the number of snapshots checked."""
+    import h5py, numpy as np
+    n = 0
+    out = os.path.join(tmp, f"{reader}.npz")
+    p = subprocess.run([pvbatch, script, os.path.join(d, "snapshots.xmf"), reader, out], capture_output=True,
+                       text=True, timeout=600)
+    if p.returncode != 0 or not os.path.exists(out):
+        err = [l for l in p.stderr.splitlines() if "ERR" in l or "FATL" in l or "Error" in l][-4:]
+        raise Problem(f"{reader}: pvbatch exit {p.returncode}, no result; " + " | ".join(err))
+    z = np.load(out)
+    times = z["times"]
+    with_t = []
+    for k, fn in enumerate(snaps):
+        with h5py.File(os.path.join(d, fn), "r") as h:
+            with_t.append(float(h.attrs["time"]))
+    if len(times) != len(snaps) or np.max(np.abs(times - with_t)) > 1e-9 * max(1.0, max(with_t)):
+        raise Problem(f"{reader}: time values {list(times)}, the snapshots' {with_t}")
+    for k, fn in enumerate(snaps):
+        b = z[f"{k}/bounds"]
+        npts, ncells = int(z[f"{k}/points"]), int(z[f"{k}/cells"])
+        arrays = {key.split("/", 2)[1] + ":" + key.split("/", 2)[2]: z[key] for key in z.files
+                  if key.startswith(f"{k}/point/") or key.startswith(f"{k}/cell/")}
+        where = f"{reader}, {fn}"
+        if abs(b[4]) > tol or abs(b[5]) > tol:
+            raise Problem(f"{where}: z bounds [{b[4]}, {b[5]}], not the plane z = 0")
+        with h5py.File(os.path.join(d, fn), "r") as h:
+            if "particles" in h:
+                g = h["particles"]
+                x, y = np.asarray(g["x"]).ravel(), np.asarray(g["y"]).ravel()
+                N = x.size
+                want = [f"point:{f}" for f in ("u", "v", "p", "rho", "phase", "kind", "id", "velocity")]
+                if npts != N or ncells != N:
+                    raise Problem(f"{where}: {npts} points and {ncells} cells, the file has {N} particles")
+                xyz = z[f"{k}/xyz"]
+                if np.max(np.abs(xyz[:, 0] - x)) > tol or np.max(np.abs(xyz[:, 1] - y)) > tol:
+                    raise Problem(f"{where}: point positions differ from particles/x, particles/y")
+                fluid = np.asarray(g["kind"]).ravel() == 0
+                if (xyz[fluid, 0].min() < -tol or xyz[fluid, 0].max() > lx + tol or
+                        xyz[fluid, 1].min() < -tol or xyz[fluid, 1].max() > ly + tol):
+                    raise Problem(f"{where}: fluid particles outside [0, {lx}] x [0, {ly}]")
+                vel = arrays.get("point:velocity")
+                ref = {"u": g["u"], "v": g["v"]}
+                kinds = np.asarray(g["kind"]).ravel()
+                if "point:kind" in arrays and np.any(arrays["point:kind"].ravel() != kinds):
+                    raise Problem(f"{where}: kind differs from particles/kind")
+            else:
+                ny, nx = h["rho"].shape
+                want = [f"cell:{f}" for f in ("rho", "f", "u", "v", "p", "velocity")]
+                if npts != (nx + 1) * (ny + 1) or ncells != nx * ny:
+                    raise Problem(f"{where}: {npts} points and {ncells} cells, expected {(nx + 1) * (ny + 1)} and {nx * ny}")
+                if abs(b[0]) > tol or abs(b[1] - lx) > tol or abs(b[2]) > tol or abs(b[3] - ly) > tol:
+                    raise Problem(f"{where}: bounds x [{b[0]}, {b[1]}], y [{b[2]}, {b[3]}], expected [0, {lx}] x [0, {ly}]")
+                # Each cell's value where its centre is: the dataset is (ny, nx), x fastest.
+                c = z[f"{k}/centres"]
+                i = np.floor(c[:, 0] / (lx / nx)).astype(int)
+                j = np.floor(c[:, 1] / (ly / ny)).astype(int)
+                rho = np.asarray(h["rho"])
+                if "cell:rho" in arrays and np.max(np.abs(arrays["cell:rho"].ravel() - rho[j, i])) > tol * rho.max():
+                    raise Problem(f"{where}: rho is not where the HDF5 file has it (cell centres vs (ny, nx) order)")
+                vel = arrays.get("cell:velocity")
+                ref = {"u": np.asarray(h["u"])[j, i], "v": np.asarray(h["v"])[j, i]}
+            missing = [w for w in want if w not in arrays]
+            if missing:
+                raise Problem(f"{where}: arrays {missing} missing (has {sorted(arrays)})")
+            if vel.ndim != 2 or vel.shape[1] != 3:
+                raise Problem(f"{where}: velocity has shape {vel.shape}, not 3 components")
+            scale = max(float(np.max(np.abs(vel))), 1e-30)
+            if (np.max(np.abs(vel[:, 0] - np.ravel(ref["u"]))) > tol * scale or
+                    np.max(np.abs(vel[:, 1] - np.ravel(ref["v"]))) > tol * scale or np.any(vel[:, 2] != 0)):
+                raise Problem(f"{where}: velocity is not (u, v, 0)")
+        n += 1
+    last = len(snaps) - 1
+    names = sorted(k.split("/", 1)[1] for k in z.files if k.startswith(f"{last}/point/") or k.startswith(f"{last}/cell/"))
+    print(f"{reader}: {len(times)} times {[round(float(t), 6) for t in times]}; last: {z[f'{last}/class']} bounds "
+          f"{[round(float(v), 6) for v in z[f'{last}/bounds']]}, {int(z[f'{last}/points'])} points, "
+          f"{int(z[f'{last}/cells'])} cells, arrays {names}")
+    return n
 
 
 def lookup(summary, diag, key):
@@ -349,8 +496,13 @@ def main():
     x = sub.add_parser("xdmf")
     x.add_argument("dir")
     x.add_argument("--file", default="snapshots.xmf")
+    x.add_argument("--metadata", action="store_true")
+    pv = sub.add_parser("paraview")
+    pv.add_argument("dir")
+    pv.add_argument("--lx", type=float, required=True)
+    pv.add_argument("--ly", type=float, required=True)
     a = ap.parse_args()
-    {"error": cmd_error, "ranks": cmd_ranks, "xdmf": cmd_xdmf, "run": cmd_run, "restart": cmd_restart, "events": cmd_events, "signal": cmd_signal}[a.what](a)
+    {"error": cmd_error, "ranks": cmd_ranks, "xdmf": cmd_xdmf, "paraview": cmd_paraview, "run": cmd_run, "restart": cmd_restart, "events": cmd_events, "signal": cmd_signal}[a.what](a)
 
 
 if __name__ == "__main__":

@@ -441,9 +441,13 @@ dcflow_test(stability_sph_dt_above_limit "cli;stability" ${DCTEST} error --code 
 dcflow_test(output_sph_run mpi2 ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 2
             --out ${CMAKE_CURRENT_BINARY_DIR}/output_sph -- ${SPH_DAM} -sph_dx 0.004 -t_end 0.05
             -output_every 0.01)
-dcflow_test(output_sph_xdmf unit ${DCTEST} xdmf ${CMAKE_CURRENT_BINARY_DIR}/output_sph)
+dcflow_test(output_sph_xdmf unit ${DCTEST} xdmf ${CMAKE_CURRENT_BINARY_DIR}/output_sph --metadata)
+# The particles in ParaView under both readers (pvbatch; the dam break's 0.8 x 0.3 m box holds the fluid ones):
+# counts, arrays, velocity as 3 components, times (issue 33: the Xdmf3 reader crashed on GeometryType X_Y).
+dcflow_test(output_sph_paraview unit ${DCTEST} paraview ${CMAKE_CURRENT_BINARY_DIR}/output_sph --lx 0.8 --ly 0.3)
 set_tests_properties(output_sph_run PROPERTIES FIXTURES_SETUP sph_output)
-set_tests_properties(output_sph_xdmf PROPERTIES FIXTURES_REQUIRED sph_output)
+set_tests_properties(output_sph_xdmf output_sph_paraview PROPERTIES FIXTURES_REQUIRED sph_output)
+set_tests_properties(output_sph_paraview PROPERTIES SKIP_RETURN_CODE 77)
 # A run stopped by -max_steps writes the stopped step's row to diagnostics.csv beside its checkpoint (rows every 5 s
 # here, so only step 0 and the stop's): the last row is step 5. Before 2026-12-15 it was step 0 (the row came only
 # on the -diagnostics_every cadence), and check_ppe.py's one-step runs found no row once the step changed.
