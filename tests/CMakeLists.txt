@@ -153,6 +153,11 @@ dcflow_test(output_les_paraview unit ${DCTEST} paraview ${CMAKE_CURRENT_BINARY_D
 set_tests_properties(output_les_run PROPERTIES FIXTURES_SETUP les_output)
 set_tests_properties(output_les_xdmf output_les_paraview PROPERTIES FIXTURES_REQUIRED les_output)
 set_tests_properties(output_les_paraview PROPERTIES SKIP_RETURN_CODE 77)
+# scripts/plot.py --compare on the two output runs: its own folder, fixed density scales, particles as discs.
+dcflow_test(output_plot_compare unit ${DCFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/unit/check_plot.py
+            ${CMAKE_CURRENT_BINARY_DIR}/output_les ${CMAKE_CURRENT_BINARY_DIR}/output_sph
+            ${CMAKE_CURRENT_BINARY_DIR}/plot_compare)
+set_tests_properties(output_plot_compare PROPERTIES FIXTURES_REQUIRED "les_output;sph_output")
 
 # --- validation: lock exchange, coarse (the paper's grid runs in bench/) ----------------------------------------
 # Fr = U / sqrt(g'H) in [0.40, 0.50]: energy-conserving theory gives 0.5 (Benjamin 1968; Shin, Dalziel & Linden
