@@ -270,9 +270,11 @@ def paraview_reader(reader, pvbatch, script, d, snaps, lx, ly, tol, tmp):
                 ny, nx = h["rho"].shape
                 want = [f"cell:{f}" for f in ("rho", "f", "u", "v", "p", "velocity")]
                 if npts != (nx + 1) * (ny + 1) or ncells != nx * ny:
-                    raise Problem(f"{where}: {npts} points and {ncells} cells, expected {(nx + 1) * (ny + 1)} and {nx * ny}")
+                    raise Problem(f"{where}: {npts} points and {ncells} cells, "
+                                  f"expected {(nx + 1) * (ny + 1)} and {nx * ny}")
                 if abs(b[0]) > tol or abs(b[1] - lx) > tol or abs(b[2]) > tol or abs(b[3] - ly) > tol:
-                    raise Problem(f"{where}: bounds x [{b[0]}, {b[1]}], y [{b[2]}, {b[3]}], expected [0, {lx}] x [0, {ly}]")
+                    raise Problem(f"{where}: bounds x [{b[0]}, {b[1]}], y [{b[2]}, {b[3]}], "
+                                  f"expected [0, {lx}] x [0, {ly}]")
                 # Each cell's value where its centre is: the dataset is (ny, nx), x fastest.
                 c = z[f"{k}/centres"]
                 i = np.floor(c[:, 0] / (lx / nx)).astype(int)
@@ -293,7 +295,8 @@ def paraview_reader(reader, pvbatch, script, d, snaps, lx, ly, tol, tmp):
                 raise Problem(f"{where}: velocity is not (u, v, 0)")
         n += 1
     last = len(snaps) - 1
-    names = sorted(k.split("/", 1)[1] for k in z.files if k.startswith(f"{last}/point/") or k.startswith(f"{last}/cell/"))
+    names = sorted(k.split("/", 1)[1] for k in z.files
+                   if k.startswith(f"{last}/point/") or k.startswith(f"{last}/cell/"))
     print(f"{reader}: {len(times)} times {[round(float(t), 6) for t in times]}; last: {z[f'{last}/class']} bounds "
           f"{[round(float(v), 6) for v in z[f'{last}/bounds']]}, {int(z[f'{last}/points'])} points, "
           f"{int(z[f'{last}/cells'])} cells, arrays {names}")
@@ -502,7 +505,8 @@ def main():
     pv.add_argument("--lx", type=float, required=True)
     pv.add_argument("--ly", type=float, required=True)
     a = ap.parse_args()
-    {"error": cmd_error, "ranks": cmd_ranks, "xdmf": cmd_xdmf, "paraview": cmd_paraview, "run": cmd_run, "restart": cmd_restart, "events": cmd_events, "signal": cmd_signal}[a.what](a)
+    {"error": cmd_error, "ranks": cmd_ranks, "xdmf": cmd_xdmf, "paraview": cmd_paraview, "run": cmd_run,
+     "restart": cmd_restart, "events": cmd_events, "signal": cmd_signal}[a.what](a)
 
 
 if __name__ == "__main__":

@@ -37,6 +37,7 @@ for k, t in enumerate(times or [0.0]):
     res[f"{k}/centres"] = np.array(vtk_to_numpy(cp.GetData())) if cp is not None else np.zeros((0, 3))
     for kind, fd in (("point", d.GetPointData()), ("cell", d.GetCellData())):
         for i in range(fd.GetNumberOfArrays()):
-            res[f"{k}/{kind}/{fd.GetArrayName(i)}"] = np.array(vtk_to_numpy(fd.GetArray(i)))  # a copy: the next update frees it
+            # A copy: the next update frees the reader's arrays (a view then reads garbage).
+            res[f"{k}/{kind}/{fd.GetArrayName(i)}"] = np.array(vtk_to_numpy(fd.GetArray(i)))
 np.savez(out, **res)
 print(f"{reader}: {len(times)} time steps -> {out}")
