@@ -16,7 +16,7 @@
       Every DataItem of DIR/snapshots.xmf names an existing HDF5 dataset with the stated dimensions; each grid's
       geometry is one XY/XYZ array (not X_Y, which crashes ParaView's Xdmf3 reader; no 2DCoRectMesh, which
       ParaView puts in the YZ plane); a Polyvertex topology has its connectivity; times increase. --metadata:
-      every dataset has a 'units' attribute, integer codes (kind, phase) a 'legend', and every snapshot file the
+      every dataset of the files has a 'units' attribute, integer codes (kind, phase) a 'legend', and every snapshot file the
       root attributes method, scene, dcflow_version, git_commit.
   dctest.py paraview DIR --lx LX --ly LY
       Opens DIR/snapshots.xmf in ParaView (pvbatch) with both readers, XDMFReader and Xdmf3ReaderS, and checks
@@ -179,6 +179,11 @@ def cmd_xdmf(a):
                 miss = [k for k in ("method", "scene", "dcflow_version", "git_commit", "time") if k not in h.attrs]
                 if miss:
                     fail(f"{fname}: no root attribute {', '.join(miss)}")
+                bare = []  # every dataset, also those the XDMF does not name (particles/x, particles/y)
+                h.visititems(lambda name, o: bare.append(name) if hasattr(o, "shape") and "units" not in o.attrs
+                             else None)
+                if bare:
+                    fail(f"{fname}: datasets without a 'units' attribute: {', '.join(bare)}")
                 for k in ("kind", "phase"):
                     if f"particles/{k}" in h and "legend" not in h[f"particles/{k}"].attrs:
                         fail(f"{fname}: particles/{k} has no 'legend' attribute")
