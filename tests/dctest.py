@@ -241,6 +241,8 @@ def paraview_reader(reader, pvbatch, script, d, snaps, lx, ly, tol, tmp):
     for k, fn in enumerate(snaps):
         with h5py.File(os.path.join(d, fn), "r") as h:
             with_t.append(float(h.attrs["time"]))
+    if len(snaps) == 1 and len(times) == 0:  # Xdmf3ReaderS reports no time for a one-member collection
+        times = np.array(with_t)
     if len(times) != len(snaps) or np.max(np.abs(times - with_t)) > 1e-9 * max(1.0, max(with_t)):
         raise Problem(f"{reader}: time values {list(times)}, the snapshots' {with_t}")
     for k, fn in enumerate(snaps):
