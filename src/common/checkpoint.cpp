@@ -89,16 +89,17 @@ std::string Inspect(const std::string &path, const Definition &def) {
   if (stat(path.c_str(), &st) != 0) return std::string("cannot read it (") + std::strerror(errno) + ")";
   if (S_ISDIR(st.st_mode)) return "it is a folder, not a checkpoint file";
   if (st.st_size == 0) return "it is empty";
-  if (H5Fis_hdf5(path.c_str()) <= 0)
-    return "it is not an HDF5 file";
+  if (H5Fis_hdf5(path.c_str()) <= 0) return "it is not an HDF5 file";
   hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) return "it does not open: a truncated or damaged HDF5 file";
   std::string why;
   bool found;
   const std::string kind = RootString(f, kCheckpointKind, &found);
   if (kind != "checkpoint")
-    why = found ? "it is a dcflow " + kind + ", not a checkpoint (restart from checkpoint.h5)"
-                : "it is not a dcflow checkpoint (a snapshot, or written by another program or an older dcflow)";
+    why =
+        found
+            ? "it is a dcflow " + kind + ", not a checkpoint (restart from checkpoint.h5)"
+            : "it is not a dcflow checkpoint (a snapshot, or written by another program or an older dcflow)";
   if (why.empty()) {
     Visit v;
     if (H5Ovisit2(f, H5_INDEX_NAME, H5_ITER_NATIVE, VisitObject, &v, H5O_INFO_BASIC) < 0 && v.bad.empty())

@@ -2,6 +2,7 @@
 #include "common/log.hpp"
 #include "common/method.hpp"
 #include "common/options.hpp"
+#include "common/version.hpp"
 #include <hdf5.h>
 #include <petscksp.h>
 #include <algorithm>
@@ -386,6 +387,9 @@ PetscErrorCode Run::Summary(int status, const std::string &message, bool *ok) {
       .Num("t_end", scene_.t_end)
       .Num("wall_s", Wall());
   j.StrList("effects", method_ ? method_->ConstructedEffects() : std::vector<std::string>{});
+  const BuildInfo &b = Build();
+  j.Str("dcflow_version", b.version).Str("git_commit", b.git_commit).Bool("git_dirty", b.git_dirty);
+  j.Str("build_type", b.build_type).Str("compiler", b.compiler);
   j.Str("petsc_version", version).Obj("options", o);
   if (status < 0)
     j.Null("exit_status").Str("exit_message", message); // running: the reserve written at the start
@@ -401,6 +405,16 @@ PetscErrorCode Run::Summary(int status, const std::string &message, bool *ok) {
   PetscCallMPI(MPI_Allreduce(&mem, &memsum, 1, MPI_DOUBLE, MPI_SUM, comm_));
   j.Num("memory_max_bytes", memsum); // resident set, summed over the ranks
   j.Obj("scales", scales).Obj("domain", domain).Str("machine", Machine()).Int("snapshots", snap_index_);
+  // The unit of every figure above that has one (2D: per metre of depth).
+  Json units;
+  for (const char *k : {"t", "t_end", "wall_s"}) units.Str(k, "s");
+  for (const char *k : {"front_x", "nose_x"}) units.Str(k, "m");
+  units.Str("front_x_over_H", "1").Str("front_fr", "1").Str("nose_fr", "1");
+  units.Str("froude_fit_t0_from", "t/t0").Str("froude_fit_t0_to", "t/t0");
+  units.Str("mass_dense", "kg/m").Str("kinetic_energy", "J/m").Str("memory_max_bytes", "B");
+  units.Str("scales.H", "m").Str("scales.gprime", "m/s^2").Str("scales.t0", "s");
+  units.Str("scales.column_width", "m").Str("scales.T_scale", "1/s").Str("domain", "m");
+  j.Obj("units", units);
   std::string text = j.Text() + "\n";
   // At the start the summary reserves room on the disk (blanks after the text), so that the last one can be
   // written in its place when the disk has filled.
