@@ -27,7 +27,7 @@ function(dcflow_test name labels)
 endfunction()
 
 # --- unit ---------------------------------------------------------------------------------------------------
-foreach(t plic scene hdf5 json sgs sph_kernel sph_halo sph_wall_function)
+foreach(t plic scene hdf5 json sgs sph_kernel sph_halo sph_wall_function finite)
   add_executable(test_${t} unit/test_${t}.cpp)
   target_link_libraries(test_${t} PRIVATE dcflow_core)
   target_include_directories(test_${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -36,6 +36,8 @@ dcflow_test(unit_plic unit ${MPIRUN} -n 1 $<TARGET_FILE:test_plic>)
 dcflow_test(unit_json unit ${MPIRUN} -n 1 $<TARGET_FILE:test_json>)
 dcflow_test(unit_sph_kernel unit ${MPIRUN} -n 1 $<TARGET_FILE:test_sph_kernel>)
 dcflow_test(unit_sph_wall_function unit ${MPIRUN} -n 1 $<TARGET_FILE:test_sph_wall_function>)
+dcflow_test(unit_finite_n1 unit ${MPIRUN} -n 1 $<TARGET_FILE:test_finite>)
+dcflow_test(unit_finite_n2 "unit;mpi2" ${MPIRUN} -n 2 $<TARGET_FILE:test_finite>)
 dcflow_test(unit_sph_halo_n1 unit ${MPIRUN} -n 1 $<TARGET_FILE:test_sph_halo>)
 dcflow_test(unit_sph_halo_n2 "unit;mpi2" ${MPIRUN} -n 2 $<TARGET_FILE:test_sph_halo>)
 foreach(n 1 2)
@@ -135,10 +137,15 @@ set_tests_properties(cli_help PROPERTIES PASS_REGULAR_EXPRESSION "-les_convectio
 dcflow_test(mpi2_les_ranks mpi2 ${DCTEST} ranks --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" --rtol 1e-6
             --out ${CMAKE_CURRENT_BINARY_DIR}/ranks_les -- ${LOCK} -t_end 3)
 
-# --- restart: N + N steps equal 2N steps, bit for bit on 2 ranks (with a preconditioner built every step: a reused
-# one carries history across the restart), to solver tolerance from 2 ranks to 1 (with reuse) ----------------------
+# --- restart: N + N steps equal 2N steps, bit for bit on 2 ranks with the defaults (the reused preconditioner is
+# built again from the density it was built from, in the checkpoint), to solver tolerance from 2 ranks to 1 --------
 dcflow_test(restart_les_n2 "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 2
-            --steps 40 --rtol 0 --out ${CMAKE_CURRENT_BINARY_DIR}/restart_les -- ${LOCK} -les_ppe_reuse_pc 0)
+            --steps 40 --rtol 0 --out ${CMAKE_CURRENT_BINARY_DIR}/restart_les -- ${LOCK})
+# The dam break with the dynamic model (its last nu_t bounds the next step), whose falling column has the
+# preconditioner rebuilt every few steps (58 builds in 120 steps), the restart between two builds.
+dcflow_test(restart_les_dam_n2 "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 2
+            --steps 61 --rtol 0 --same ppe_pc_builds --same-range 2,1000 --out ${CMAKE_CURRENT_BINARY_DIR}/restart_les_dam
+            -- -options_file ${OPTS}/scenes/dam_break.opts -les_nx 80 -les_ny 30 -les_sgs dynamic)
 dcflow_test(restart_les_2to1 "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 2
             --n2 1 --steps 40 --rtol 1e-6 --out ${CMAKE_CURRENT_BINARY_DIR}/restart_les21 -- ${LOCK})
 

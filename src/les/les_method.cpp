@@ -716,6 +716,9 @@ PetscErrorCode LesMethod::Checkpoint(PetscViewer h5) {
       PetscCall(VecView(Ubold_[k], h5));
     }
   if (phase_) PetscCall(VecView(phase_->F, h5));
+  PetscCall(ppe_.Checkpoint(s_.g, h5));
+  const PetscReal nut_max = sgsm_.NutMax(); // the viscous bound of the next step
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "les_sgs_nut_max", PETSC_REAL, &nut_max));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -742,6 +745,10 @@ PetscErrorCode LesMethod::Restart(PetscViewer h5) {
     PetscCall(VecLoad(phase_->F, h5));
     PetscCall(VecCopy(phase_->F, phase_->Fnew));
   }
+  PetscCall(ppe_.Restart(s_.g, h5));
+  PetscReal nut_max;
+  PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "les_sgs_nut_max", PETSC_REAL, NULL, &nut_max));
+  sgsm_.SetNutMax(nut_max);
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -13,6 +13,7 @@ PetscErrorCode Projection::SetUp(const LesGrid &g, Vec RHOl) {
   PetscCall(LogEvent("PPEAssemble", &ev_asm_));
   PetscCall(LogEvent("PPESolve", &ev_solve_));
   PetscCall(DMCreateMatrix(g.dap, &A_));
+  PetscCall(DMCreateLocalVector(g.da, &rho_pc_));
   PetscCall(DMCreateGlobalVector(g.dap, &b_));
   PetscCall(VecDuplicate(b_, &x_));
   PetscCall(PpeKspCreate(PETSC_COMM_WORLD, &ksp_));
@@ -75,6 +76,7 @@ PetscErrorCode Projection::Destroy() {
   PetscCall(MatDestroy(&A_));
   PetscCall(VecDestroy(&b_));
   PetscCall(VecDestroy(&x_));
+  PetscCall(VecDestroy(&rho_pc_));
   PetscCall(MatNullSpaceDestroy(&ns_));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -149,9 +151,10 @@ PetscErrorCode Projection::Project(const LesGrid &g, Vec RHOl, PetscReal coef, V
     PetscCall(KSPGetIterationNumber(ksp_, its));
     PetscCall(KSPGetConvergedReason(ksp_, &reason));
     rebuilt_ = !reuse;
-    if (!reuse)
+    if (!reuse) {
       have_pc_ = true, base_its_ = *its, rebuild_next_ = false, ++rebuilds_;
-    else if (*its > growth_ * base_its_ + 2)
+      PetscCall(VecCopy(RHOl, rho_pc_));
+    } else if (*its > growth_ * base_its_ + 2)
       rebuild_next_ = true;
     if (reason >= 0 || !reuse) break;
   }
@@ -183,6 +186,47 @@ PetscErrorCode Projection::Project(const LesGrid &g, Vec RHOl, PetscReal coef, V
   PetscCall(DMDAVecRestoreArrayRead(g.da, RHOl, &rho));
   PetscCall(DMDAVecRestoreArrayRead(g.da, Pl, &p));
   *ok = true;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode Projection::Checkpoint(const LesGrid &g, PetscViewer h5) {
+  PetscBool have = have_pc_ ? PETSC_TRUE : PETSC_FALSE, next = rebuild_next_ ? PETSC_TRUE : PETSC_FALSE;
+  PetscFunctionBeginUser;
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "les_ppe_have_pc", PETSC_BOOL, &have));
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "les_ppe_rebuild_next", PETSC_BOOL, &next));
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "les_ppe_base_its", PETSC_INT, &base_its_));
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "les_ppe_pc_builds", PETSC_INT, &rebuilds_));
+  if (have_pc_) {
+    Vec w;
+    PetscCall(DMGetGlobalVector(g.da, &w));
+    PetscCall(DMLocalToGlobal(g.da, rho_pc_, INSERT_VALUES, w));
+    PetscCall(PetscObjectSetName((PetscObject)w, "ppe_pc_rho"));
+    PetscCall(VecView(w, h5));
+    PetscCall(DMRestoreGlobalVector(g.da, &w));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode Projection::Restart(const LesGrid &g, PetscViewer h5) {
+  PetscBool have, next;
+  PetscFunctionBeginUser;
+  PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "les_ppe_have_pc", PETSC_BOOL, NULL, &have));
+  PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "les_ppe_rebuild_next", PETSC_BOOL, NULL, &next));
+  PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "les_ppe_base_its", PETSC_INT, NULL, &base_its_));
+  PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "les_ppe_pc_builds", PETSC_INT, NULL, &rebuilds_));
+  have_pc_ = have, rebuild_next_ = next;
+  if (!have_pc_) PetscFunctionReturn(PETSC_SUCCESS);
+  // The preconditioner of the unbroken run: built from the same matrix.
+  Vec w;
+  PetscCall(DMGetGlobalVector(g.da, &w));
+  PetscCall(PetscObjectSetName((PetscObject)w, "ppe_pc_rho"));
+  PetscCall(VecLoad(w, h5));
+  PetscCall(DMGlobalToLocal(g.da, w, INSERT_VALUES, rho_pc_));
+  PetscCall(DMRestoreGlobalVector(g.da, &w));
+  PetscCall(Assemble(g, rho_pc_));
+  PetscCall(KSPSetOperators(ksp_, A_, A_));
+  PetscCall(KSPSetReusePreconditioner(ksp_, PETSC_FALSE));
+  PetscCall(KSPSetUp(ksp_));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

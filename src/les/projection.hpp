@@ -8,6 +8,7 @@
 #pragma once
 #include "les/state.hpp"
 #include <petscksp.h>
+#include <petscviewerhdf5.h>
 #include <string>
 
 namespace dcflow {
@@ -22,11 +23,17 @@ public:
   // the solve does not converge.
   PetscErrorCode Project(const LesGrid &g, Vec RHOl, PetscReal coef, Vec Us, Vec Vs, Vec Usl, Vec Vsl, Vec P,
                          Vec Pl, PetscInt *its, bool *ok, std::string *what);
+  // The reused preconditioner carries history: the density it was built from and the reuse rule's state go
+  // into the checkpoint, and a restart builds the same preconditioner again, so that N + N steps are the 2N
+  // steps of the unbroken run to the bit (on the same rank count).
+  PetscErrorCode Checkpoint(const LesGrid &g, PetscViewer h5);
+  PetscErrorCode Restart(const LesGrid &g, PetscViewer h5);
 
 private:
   KSP ksp_ = nullptr;
   Mat A_ = nullptr;
   Vec b_ = nullptr, x_ = nullptr;
+  Vec rho_pc_ = nullptr; // the density (ghosted) the preconditioner in use was built from
   MatNullSpace ns_ = nullptr;
   PetscLogEvent ev_asm_ = 0, ev_solve_ = 0;
   PetscBool reuse_ = PETSC_TRUE;

@@ -30,6 +30,7 @@ public:
   SgsModel Model() const { return model_; }
   PetscReal NutRatioMax() const { return nut_ratio_max_; } // max nu_t / nu over the cells, last Apply
   PetscReal NutMax() const { return nut_max_; }
+  void SetNutMax(PetscReal v) { nut_max_ = v; }     // a restart: the last step's, which bounds the next step
   PetscReal CoefMean() const { return coef_mean_; } // mean (C_s D)^2 over the cells, last Apply
   PetscReal cs = 0.17, dz = 0, aplus = 26;
   PetscBool van_driest = PETSC_TRUE;
