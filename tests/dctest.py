@@ -385,6 +385,8 @@ def cmd_restart(a):
         if int(f.attrs["step"]) != int(g.attrs["step"]):
             fail(f"steps differ: {f.attrs['step']} vs {g.attrs['step']}")
         for name, x, y in pairs(f, g):
+            if name.endswith("rank_count") and a.n2 and a.n2 != a.n:
+                continue  # how the particles were shared among the ranks: not state
             d = float(np.max(np.abs(x - y)))
             scale = float(np.max(np.abs(x))) or 1.0
             print(f"{name}: max |difference| {d:.3e} (relative {d / scale:.3e})")

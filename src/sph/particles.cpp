@@ -176,12 +176,19 @@ PetscErrorCode Particles::Migrate(bool *ok, std::string *what) {
   SetOwned(nl);
   PetscCall(SwarmCopy(false));
   SortOwned();
-  PetscCallMPI(MPI_Exscan(&n_own, &row_offset, 1, MPIU_INT, MPI_SUM, comm));
+  PetscCall(Adopt());
+  PetscCall(PetscLogEventEnd(ev, 0, 0, 0, 0));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode Particles::Adopt() {
   PetscMPIInt rank;
+  PetscFunctionBeginUser;
+  if (n_global == 0) PetscCallMPI(MPI_Allreduce(&n_own, &n_global, 1, MPIU_INT, MPI_SUM, comm));
+  PetscCallMPI(MPI_Exscan(&n_own, &row_offset, 1, MPIU_INT, MPI_SUM, comm));
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   if (!rank) row_offset = 0;
   for (PetscInt a = 0; a < n_own; ++a) row[a] = row_offset + a;
-  PetscCall(PetscLogEventEnd(ev, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -42,6 +42,9 @@ public:
   // Sends every owned particle to the rank of its cell; fails (ok = false) with a message when a particle is
   // outside the box or the global count changed.
   PetscErrorCode Migrate(bool *ok, std::string *what);
+  // The owned particles kept where and as they are (a restart on the rank count that wrote them, in its
+  // order): numbered for the PPE as after a migration.
+  PetscErrorCode Adopt();
   // Rebuilds the halo for the current owned positions and fills the ghosts of every state field.
   PetscErrorCode BuildHalo(double radius);
   // Owned values of f to the ghost slots (f has n_all entries).

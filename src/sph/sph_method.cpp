@@ -132,6 +132,7 @@ private:
 
   double Radius() const { return kernel_obj_->Support() + skin_ * ex_; }
   PetscErrorCode Rebuild(bool *ok, std::string *what);
+  PetscErrorCode BuildLists();
   PetscErrorCode Constants();
   PetscErrorCode MaxDisplacement(const std::vector<double> &x, const std::vector<double> &y, double *d);
   PetscErrorCode CheckNeighbours();
@@ -632,6 +633,13 @@ PetscErrorCode SphMethod::Rebuild(bool *ok, std::string *what) {
   P_.SetOwned(P_.n_own); // drop the ghosts: the owned state is what migrates
   PetscCall(P_.Migrate(ok, what));
   if (!*ok) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(BuildLists());
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// The halo, the neighbour lists and the wall partners of the owned particles where they are now.
+PetscErrorCode SphMethod::BuildLists() {
+  PetscFunctionBeginUser;
   PetscCall(P_.BuildHalo(Radius()));
   PetscCall(Constants());
   PetscCall(PetscLogEventBegin(ev_nbr_, 0, 0, 0, 0));
@@ -1394,8 +1402,22 @@ PetscErrorCode SphMethod::Checkpoint(PetscViewer h5) {
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_explicit_worst_residual", PETSC_REAL,
                                           &ppe_.capped_residual));
   PetscCall(WriteFields(h5, "/sph", true));
-  // The next step re-partitions, as the restarted run's first step does: both then continue identically.
-  rebuild_next_ = true;
+  // The neighbour lists carry history: the positions they were built at (in the particles' order, which only
+  // a rebuild changes), the steps since, and each rank's count, so that a restart on the same rank count
+  // builds the same lists from the same particles in the same order and repeats the unbroken run to the bit.
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_since_build", PETSC_INT, &since_build_));
+  const double count = (double)P_.n_own;
+  for (auto [group, name, data, n] : {std::tuple{"/sph", "xb", (const double *)xb_.data(), P_.n_own},
+                                      std::tuple{"/sph", "yb", (const double *)yb_.data(), P_.n_own},
+                                      std::tuple{"/", "sph_rank_count", &count, (PetscInt)1}}) {
+    Vec w;
+    PetscCall(PetscViewerHDF5PushGroup(h5, group));
+    PetscCall(VecCreateMPIWithArray(P_.comm, 1, n, PETSC_DECIDE, data, &w));
+    PetscCall(PetscObjectSetName((PetscObject)w, name));
+    PetscCall(VecView(w, h5));
+    PetscCall(VecDestroy(&w));
+    PetscCall(PetscViewerHDF5PopGroup(h5));
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -1432,13 +1454,12 @@ PetscErrorCode SphMethod::Restart(PetscViewer h5) {
     PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "sph_explicit_worst_residual", PETSC_REAL, NULL,
                                            &ppe_.capped_residual));
   }
-  // Every rank reads the whole set and keeps what lies in its columns of cells (the file's order is the
-  // writing run's; a migration alone reaches only neighbouring ranks).
+  // Every rank reads the whole set (the file's order is the writing run's, rank by rank).
   PetscCall(PetscViewerHDF5PushGroup(h5, "/sph"));
-  std::vector<std::vector<double>> data;
-  for (const char *name : {"x", "y", "u", "v", "p", "phase", "kind", "id"}) {
+  auto load = [&](const char *name, std::vector<double> *out) {
     Vec w, all;
     VecScatter sc;
+    PetscFunctionBeginUser;
     PetscCall(VecCreate(P_.comm, &w));
     PetscCall(PetscObjectSetName((PetscObject)w, name));
     PetscCall(VecLoad(w, h5));
@@ -1449,29 +1470,70 @@ PetscErrorCode SphMethod::Restart(PetscViewer h5) {
     PetscCall(VecGetLocalSize(all, &m));
     const PetscScalar *a;
     PetscCall(VecGetArrayRead(all, &a));
-    data.emplace_back(a, a + m);
+    out->assign(a, a + m);
     PetscCall(VecRestoreArrayRead(all, &a));
     PetscCall(VecScatterDestroy(&sc));
     PetscCall(VecDestroy(&all));
     PetscCall(VecDestroy(&w));
-  }
+    PetscFunctionReturn(PETSC_SUCCESS);
+  };
+  std::vector<std::vector<double>> data(8);
+  int k = 0;
+  for (const char *name : {"x", "y", "u", "v", "p", "phase", "kind", "id"}) PetscCall(load(name, &data[k++]));
+  std::vector<double> counts, xb, yb;
+  PetscMPIInt rank, size;
+  PetscCallMPI(MPI_Comm_rank(P_.comm, &rank));
+  PetscCallMPI(MPI_Comm_size(P_.comm, &size));
   PetscCall(PetscViewerHDF5PopGroup(h5));
+  PetscCall(PetscViewerHDF5HasDataset(h5, "/sph_rank_count", &has));
+  if (has) PetscCall(load("sph_rank_count", &counts));
+  // On the rank count that wrote it: each rank takes back its own particles in their order, and the lists
+  // are built where the writing run built them.
+  const bool exact = counts.size() == (size_t)size;
+  if (exact) {
+    PetscCall(PetscViewerHDF5PushGroup(h5, "/sph"));
+    PetscCall(load("xb", &xb));
+    PetscCall(load("yb", &yb));
+    PetscCall(PetscViewerHDF5PopGroup(h5));
+  }
+  auto take = [&](PetscInt n, auto &&mine) {
+    P_.SetOwned(n);
+    n = 0;
+    for (size_t k = 0; k < data[0].size(); ++k) {
+      if (!mine(k)) continue;
+      P_.x[n] = data[0][k], P_.y[n] = data[1][k], P_.u[n] = data[2][k], P_.v[n] = data[3][k];
+      P_.p[n] = data[4][k], P_.phase[n] = (PetscInt)data[5][k], P_.kind[n] = (PetscInt)data[6][k];
+      P_.gid[n] = (PetscInt)data[7][k];
+      ++n;
+    }
+  };
+  if (exact) {
+    size_t lo = 0;
+    for (PetscMPIInt r = 0; r < rank; ++r) lo += (size_t)counts[r];
+    const size_t hi = lo + (size_t)counts[rank];
+    take((PetscInt)(hi - lo), [&](size_t k) { return k >= lo && k < hi; });
+    PetscCall(P_.Adopt());
+    const PetscInt n = P_.n_own, builds = rebuilds_;
+    std::vector<double> x(P_.x.begin(), P_.x.begin() + n), y(P_.y.begin(), P_.y.begin() + n);
+    std::copy(xb.begin() + lo, xb.begin() + hi, P_.x.begin());
+    std::copy(yb.begin() + lo, yb.begin() + hi, P_.y.begin());
+    PetscCall(BuildLists());
+    std::copy(x.begin(), x.end(), P_.x.begin());
+    std::copy(y.begin(), y.end(), P_.y.begin());
+    PetscCall(P_.RefreshPositions(P_.x, P_.y));
+    rebuilds_ = builds;
+    PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "sph_since_build", PETSC_INT, NULL, &since_build_));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  // Another rank count: each rank keeps what lies in its columns of cells and the particles are
+  // re-partitioned (the run continues to solver tolerance).
   PetscInt n = 0;
   for (double x : data[0]) n += P_.InMyColumns(x) ? 1 : 0;
-  P_.SetOwned(n);
-  n = 0;
-  for (size_t k = 0; k < data[0].size(); ++k) {
-    if (!P_.InMyColumns(data[0][k])) continue;
-    P_.x[n] = data[0][k], P_.y[n] = data[1][k], P_.u[n] = data[2][k], P_.v[n] = data[3][k];
-    P_.p[n] = data[4][k], P_.phase[n] = (PetscInt)data[5][k], P_.kind[n] = (PetscInt)data[6][k];
-    P_.gid[n] = (PetscInt)data[7][k];
-    ++n;
-  }
+  take(n, [&](size_t k) { return P_.InMyColumns(data[0][k]); });
   bool ok;
   std::string what;
   PetscCall(Rebuild(&ok, &what));
-  DcCheckInput(ok, "option -restart: %s",
-               what.c_str()); // re-partitioned, as the unbroken run's next step does
+  DcCheckInput(ok, "option -restart: %s", what.c_str());
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -276,11 +276,15 @@ dcflow_test(mpi2_sph_ppe_gamg mpi2 ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "$
 dcflow_test(mpi2_sph_ppe_icc mpi2 ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 2
             --out ${CMAKE_CURRENT_BINARY_DIR}/sph_icc --expect diag.ppe_iterations.max=1,499 -- ${SPH_LOCK}
             -options_file ${OPTS}/solvers/ppe_bjacobi_icc.opts -sph_dx 0.01 -t_end 1)
-# Bit for bit on the same rank count when the lists are rebuilt every step (the restart re-partitions at once;
-# with -sph_search_every N the two runs re-partition at different steps and agree to round-off only).
+# Bit for bit on the same rank count with the default lists (rebuilt every 20 steps or when the skin needs it):
+# the checkpoint holds each rank's particles in their order and the positions the lists were built at, and
+# the restart builds the same lists; the restart at step 30 falls between two builds. With lists rebuilt every
+# step too.
 dcflow_test(restart_sph_n2 "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 2
-            --steps 30 --rtol 0 --out ${CMAKE_CURRENT_BINARY_DIR}/restart_sph -- ${SPH_DAM} -sph_dx 0.004
-            -sph_search_every 1)
+            --steps 30 --rtol 0 --out ${CMAKE_CURRENT_BINARY_DIR}/restart_sph -- ${SPH_DAM} -sph_dx 0.004)
+dcflow_test(restart_sph_every_step_n2 "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLOW} --mpiexec
+            "${MPIRUN_STR}" -n 2 --steps 30 --rtol 0 --out ${CMAKE_CURRENT_BINARY_DIR}/restart_sph_every -- ${SPH_DAM}
+            -sph_dx 0.004 -sph_search_every 1)
 # With the SGS model at the viscous step bound (the Poiseuille flow of verification_sph_sgs_poiseuille, nu_t up
 # to 0.96 nu): the last step's eddy viscosity is in the checkpoint; without it the restarted run's first step
 # was larger (x 1.7e-3 apart, relative, after 40 steps).
@@ -296,7 +300,7 @@ dcflow_test(restart_sph_wall_function "mpi2;stability" ${DCTEST} restart --dcflo
 # within the 80 steps).
 dcflow_test(restart_sph_periodic "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}"
             -n 2 --steps 40 --rtol 0 --out ${CMAKE_CURRENT_BINARY_DIR}/restart_sph_periodic -- ${SPH_POIS}
-            -gravity_x 0.08 -sph_search_every 1)
+            -gravity_x 0.08)
 # The run's counters carry over a restart: the fixed step of cli_sph_skin_exceeded, broken at step 50 of 100
 # (its steps outrun the skin from step ~47), reports the unbroken run's count (without them in the checkpoint the
 # restarted run counted only its own).

@@ -1,6 +1,6 @@
 // A non-finite value never reaches a solver (common/finite.hpp): SolveCheckFinite names the field and the
-// lowest rank that holds one, for the matrix (through its diagonal), the right-hand side and the initial guess,
-// and says nothing when all are finite. A NaN matrix handed to hypre's set-up looped for ever.
+// lowest rank that holds one, for the matrix (through its diagonal), the right-hand side and the initial
+// guess, and says nothing when all are finite. A NaN matrix handed to hypre's set-up looped for ever.
 #include "common/finite.hpp"
 #include "unit/check.hpp"
 #include <petscmat.h>
