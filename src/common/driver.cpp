@@ -433,12 +433,21 @@ PetscErrorCode Run::Monitor(bool force) {
     while (next_mon_ <= t_) next_mon_ += scene_.t_end / 100;
   double frac = t_ / scene_.t_end, el = MPI_Wtime() - wall0_;
   double eta = frac > 0 ? el / frac * (1 - frac) : 0; // rough: assumes constant cost per simulated second
+  // The scene's own scales: Martin & Moyce's T = t sqrt(2g/a) and Z = x/a for a dam break, t/t0 and x/H for a
+  // density current.
+  char scaled[64];
+  if (scene_.column_width > 0)
+    PetscCall(PetscSNPrintf(scaled, sizeof scaled, "T %.4g  Z %.4g", (double)(t_ * scene_.T_scale),
+                            (double)(diag_.front_x / scene_.column_width)));
+  else
+    PetscCall(
+        PetscSNPrintf(scaled, sizeof scaled, "t/t0 %.4g", scene_.t0 > 0 ? (double)(t_ / scene_.t0) : 0.0));
   PetscCall(PetscPrintf(comm_,
-                        "step %6lld  t %.5g s  t/t0 %.4g  dt %.3e (%s)  front %.4g m  ppe %lld its  %5.1f%%  "
+                        "step %6lld  t %.5g s  %s  dt %.3e (%s)  front %.4g m  ppe %lld its  %5.1f%%  "
                         "ETA %02d:%02d:%02d\n",
-                        (long long)step_, (double)t_, scene_.t0 > 0 ? (double)(t_ / scene_.t0) : 0.0,
-                        (double)dt_, dt_by_.c_str(), (double)diag_.front_x, (long long)ppe_its_, 100 * frac,
-                        (int)(eta / 3600), (int)std::fmod(eta / 60, 60), (int)std::fmod(eta, 60)));
+                        (long long)step_, (double)t_, scaled, (double)dt_, dt_by_.c_str(),
+                        (double)diag_.front_x, (long long)ppe_its_, 100 * frac, (int)(eta / 3600),
+                        (int)std::fmod(eta / 60, 60), (int)std::fmod(eta, 60)));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -718,12 +727,17 @@ PetscErrorCode Run::Main(int *exit_code) {
   next_diag_ = after(t_, opt_.diagnostics_every);
   next_ckpt_ = after(t_, opt_.checkpoint_every);
   next_mon_ = t_;
+  char scales[128];
+  if (scene_.column_width > 0)
+    PetscCall(PetscSNPrintf(scales, sizeof scales, "column a %.4g m, sqrt(a/2g) %.4g s (T = t sqrt(2g/a))",
+                            (double)scene_.column_width, (double)(1 / scene_.T_scale)));
+  else
+    PetscCall(PetscSNPrintf(scales, sizeof scales, "H %.4g m, g' %.4g m/s^2, t0 %.4g s", (double)scene_.H,
+                            (double)scene_.gprime, (double)scene_.t0));
   PetscCall(PetscPrintf(comm_,
-                        "dcflow: scene %s, method %s, %d rank(s), effects %s; H %.4g m, g' %.4g m/s^2, t0 "
-                        "%.4g s, t_end %.4g s; output %s\n",
+                        "dcflow: scene %s, method %s, %d rank(s), effects %s; %s, t_end %.4g s; output %s\n",
                         scene_.name.c_str(), opt_.method.c_str(), (int)size_, scene_.effects.Joined().c_str(),
-                        (double)scene_.H, (double)scene_.gprime, (double)scene_.t0, (double)scene_.t_end,
-                        opt_.output_dir.c_str()));
+                        scales, (double)scene_.t_end, opt_.output_dir.c_str()));
   PetscCall(Monitor(true));
 
   PetscInt steps_this_run = 0;
@@ -859,7 +873,11 @@ PetscErrorCode Run::Main(int *exit_code) {
   // fit, a channel or a single fluid no front).
   char front[128] = "", froude[32] = "";
   if (!std::isnan(fr)) PetscCall(PetscSNPrintf(froude, sizeof froude, ", Fr %.4g", fr));
-  if (scene_.TwoPhase())
+  if (scene_.TwoPhase() && scene_.column_width > 0)
+    PetscCall(PetscSNPrintf(front, sizeof front, ", front %.4g m (Z = x/a %.4g at T %.4g)",
+                            (double)diag_.front_x, (double)(diag_.front_x / scene_.column_width),
+                            (double)(t_ * scene_.T_scale)));
+  else if (scene_.TwoPhase())
     PetscCall(PetscSNPrintf(front, sizeof front, ", front %.4g m (x/H %.4g)%s", (double)diag_.front_x,
                             (double)(diag_.front_x / scene_.H), froude));
   PetscCall(PetscPrintf(comm_, "dcflow: done: %lld steps, t = %.6g s%s, wall %.3g s; %s\n", (long long)step_,
