@@ -305,3 +305,28 @@ cli_error(dt_gravity_without_gravity 1 "option -les_dt_gravity measured: needs e
 dcflow_test(stability_drop_ratio_1000 "stability;mpi2" ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}"
             -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/drop_1000 --expect diag.u_max.max=0,1e-2 --
             -options_file ${OPTS}/scenes/static_droplet.opts -les_nx 32 -les_ny 32 -ambient_rho 0.001 -t_end 0.5)
+
+# --- solvers (issue 32): every -ppe_ksp_type / -ppe_pc_type runs or is refused in one line ----------------------
+set(SPH_LOCK -options_file ${OPTS}/scenes/lock_exchange.opts -options_file ${OPTS}/methods/sph.opts -sph_dx 0.02)
+cli_error(ppe_mg_sph 1 "option -ppe_pc_type mg \\(with -ppe_ksp_type cg\\): geometric multigrid needs a grid"
+          ${SPH_LOCK} -ppe_pc_type mg)
+cli_error(ppe_composite_n2 2 "option -ppe_pc_type composite \\(with -ppe_ksp_type cg\\): PETSc cannot set"
+          ${LOCK} -ppe_pc_type composite)
+cli_error(ppe_fieldsplit 1 "option -ppe_pc_type fieldsplit \\(with -ppe_ksp_type cg\\): PETSc cannot set"
+          ${LOCK} -ppe_pc_type fieldsplit)
+cli_error(ppe_fieldsplit_sph 1 "option -ppe_pc_type fieldsplit" ${SPH_LOCK} -ppe_pc_type fieldsplit)
+cli_error(ppe_svd_sph 1 "option -ppe_pc_type svd \\(with -ppe_ksp_type cg\\): a dense SVD of [0-9]+ unknowns is refused"
+          ${SPH_LOCK} -ppe_pc_type svd)
+# MINRES measures the preconditioned norm only: the true-residual default of CG is not forced on it.
+foreach(m les sph)
+  set(o ${LOCK})
+  if(m STREQUAL "sph")
+    set(o ${SPH_LOCK})
+  endif()
+  dcflow_test(cli_ppe_minres_${m} cli ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 1 --exit 3
+              --out ${CMAKE_CURRENT_BINARY_DIR}/ppe_minres_${m} --expect steps=3,3 -- ${o} -ppe_ksp_type minres
+              -max_steps 3)
+endforeach()
+# Every PC type this PETSc registers and ten Krylov methods, on a small case per method (about a minute).
+dcflow_test(cli_solver_walk cli ${DCFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/solver_walk.py ${DCFLOW}
+            "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/solver_walk -n 1 --timeout 60)

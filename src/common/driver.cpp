@@ -178,6 +178,7 @@ PetscErrorCode Run::Help() {
                         "momentum): -ppe_ksp_type, -ppe_pc_type, -ppe_ksp_monitor, -ppe_ksp_view ...\n"
                         "Recipes: petsc_options/solvers/. Scenes: petsc_options/scenes/. Methods: "
                         "petsc_options/methods/.\n"));
+  PetscCall(SolverHelpTypes(comm_));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

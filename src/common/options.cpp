@@ -1,4 +1,5 @@
 #include "common/options.hpp"
+#include <petsc/private/kspimpl.h> // the table of norms a KSP type supports: PETSc 3.18 has no public query
 #include <petscksp.h>
 #include <cerrno>
 #include <cmath>
@@ -160,6 +161,121 @@ PetscErrorCode OptionsAll(std::vector<std::pair<std::string, std::string>> *pair
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+PetscErrorCode SolverHelpTypes(MPI_Comm comm) {
+  PetscFunctionBeginUser;
+  PetscCall(KSPInitializePackage());
+  PetscCall(PCInitializePackage());
+  for (const char *prefix : {"ppe_", "mom_"}) {
+    PetscCall(PetscFunctionListPrintTypes(comm, stdout, prefix, "-ksp_type", "Krylov method", "KSPSetType",
+                                          KSPList, KSPCG, NULL));
+    PetscCall(PetscFunctionListPrintTypes(comm, stdout, prefix, "-pc_type", "Preconditioner", "PCSetType",
+                                          PCList, PCNONE, NULL));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+namespace {
+
+// The first error PETSc raises while the handler is pushed; the error still propagates (as a return code).
+struct CaughtError {
+  PetscErrorCode code = 0;
+  std::string message;
+};
+
+PetscErrorCode CatchError(MPI_Comm, int, const char *, const char *, PetscErrorCode n, PetscErrorType p,
+                          const char *mess, void *ctx) {
+  auto *c = static_cast<CaughtError *>(ctx);
+  if (p == PETSC_ERROR_INITIAL && !c->code) c->code = n, c->message = mess ? mess : "";
+  return n;
+}
+
+// "option -ppe_pc_type X (with -ppe_ksp_type Y)": the option the user set first, the other in force.
+PetscErrorCode SolverInForce(KSP ksp, std::string *what) {
+  const char *prefix, *kt, *pt;
+  char kval[256], pval[256];
+  PetscBool kset, pset;
+  PC pc;
+  PetscFunctionBeginUser;
+  PetscCall(KSPGetOptionsPrefix(ksp, &prefix));
+  PetscCall(KSPGetPC(ksp, &pc));
+  PetscCall(KSPGetType(ksp, &kt));
+  PetscCall(PCGetType(pc, &pt));
+  // The user's words where given (PCEXOTIC, for one, turns itself into a PCMG).
+  PetscCall(PetscOptionsGetString(NULL, prefix, "-ksp_type", kval, sizeof kval, &kset));
+  PetscCall(PetscOptionsGetString(NULL, prefix, "-pc_type", pval, sizeof pval, &pset));
+  if (kset) kt = kval;
+  if (pset) pt = pval;
+  const std::string p = std::string("-") + (prefix ? prefix : ""), k = p + "ksp_type " + kt,
+                    c = p + "pc_type " + pt;
+  if (pset || !kset)
+    *what = "option " + c + " (with " + k + ")";
+  else
+    *what = "option " + k + " (with " + c + ")";
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+} // namespace
+
+PetscErrorCode SolverSetUp(KSP ksp, bool grid) {
+  // A dense SVD costs O(n^3) per set-up: ~1700 unknowns (the ISPH lock exchange at -sph_dx 0.02) took 14 s
+  // a set-up on this machine, 320 unknowns well under a second.
+  const PetscInt svd_max = 1000;
+  MPI_Comm comm = PetscObjectComm((PetscObject)ksp);
+  PetscMPIInt rank, size, root;
+  PC pc;
+  Mat P;
+  PetscInt n;
+  PetscBool mg, svd, server;
+  std::string what;
+  PetscFunctionBeginUser;
+  PetscCall(SolverInForce(ksp, &what));
+  PetscCall(KSPGetPC(ksp, &pc));
+  PetscCall(KSPGetOperators(ksp, NULL, &P));
+  PetscCall(MatGetSize(P, &n, NULL));
+  PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCMG, &mg));
+  PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCSVD, &svd));
+  PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCMPI, &server));
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  // PCMPI hands a sequential program's solves to the other ranks; on more than one it waits for a server that
+  // is never started (a hang on 2 ranks).
+  DcCheckInput(
+      !server || size == 1,
+      "%s: the MPI linear-solver server is for sequential programs; dcflow solves in parallel already",
+      what.c_str());
+  DcCheckInput(
+      grid || !mg,
+      "%s: geometric multigrid needs a grid hierarchy, and this solve has none (its unknowns are not "
+      "on a DMDA); try -pc_type gamg or hypre with this prefix",
+      what.c_str());
+  DcCheckInput(!svd || n <= svd_max,
+               "%s: a dense SVD of %lld unknowns is refused above %lld (O(n^3) per set-up); try lu, cholesky "
+               "or an AMG",
+               what.c_str(), (long long)n, (long long)svd_max);
+  Vec x, y;
+  PetscCall(MatCreateVecs(P, &x, &y));
+  PetscCall(VecSet(x, 1.0));
+  CaughtError caught;
+  PetscCall(PetscPushErrorHandler(CatchError, &caught));
+  PetscErrorCode ierr = KSPSetUp(ksp);
+  if (!ierr) ierr = KSPSetUpOnBlocks(ksp);
+  if (!ierr) ierr = PCApply(pc, x, y);
+  PetscCall(PetscPopErrorHandler());
+  PetscCall(VecDestroy(&x));
+  PetscCall(VecDestroy(&y));
+  // Raised on one rank or all: the lowest failing rank's message, on every rank.
+  PetscMPIInt mine = ierr ? rank : size;
+  PetscCallMPI(MPI_Allreduce(&mine, &root, 1, MPI_INT, MPI_MIN, comm));
+  if (root == size) PetscFunctionReturn(PETSC_SUCCESS);
+  char msg[512] = "";
+  if (rank == root) PetscCall(PetscStrncpy(msg, caught.message.c_str(), sizeof msg));
+  PetscCallMPI(MPI_Bcast(msg, sizeof msg, MPI_CHAR, root, comm));
+  for (char *c = msg; *c; ++c)
+    if (*c == '\n') *c = ' ';
+  DcCheckInput(false, "%s: PETSc cannot set this solver up: %s", what.c_str(), msg[0] ? msg : "(no message)");
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode PpeKspCreate(MPI_Comm comm, KSP *ksp) {
   PC pc;
   PetscBool hypre;
@@ -174,6 +290,26 @@ PetscErrorCode PpeKspCreate(MPI_Comm comm, KSP *ksp) {
   PetscCall(KSPSetTolerances(*ksp, 1e-8, 1e-50, PETSC_DEFAULT, 500));
   PetscCall(KSPSetInitialGuessNonzero(*ksp, PETSC_TRUE));
   PetscCall(KSPSetFromOptions(*ksp));
+  PetscCall(SolverFitDefaults(*ksp));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode SolverFitDefaults(KSP ksp) {
+  const char *prefix;
+  PetscBool user, preonly;
+  PetscFunctionBeginUser;
+  PetscCall(KSPGetOptionsPrefix(ksp, &prefix));
+  PetscCall(PetscOptionsHasName(NULL, prefix, "-ksp_norm_type", &user));
+  // Read from the object: KSPGetNormType would resolve the norm, and fail on the very choice checked here.
+  const KSPNormType norm = ksp->normtype;
+  bool supported = norm == KSP_NORM_DEFAULT;
+  for (int side = 0; side < PC_SIDE_MAX && !supported; ++side)
+    if (ksp->pc_side == PC_SIDE_DEFAULT || ksp->pc_side == side)
+      supported = ksp->normsupporttable[norm][side] > 0;
+  if (!user && !supported) PetscCall(KSPSetNormType(ksp, KSP_NORM_DEFAULT));
+  PetscCall(PetscObjectTypeCompare((PetscObject)ksp, KSPPREONLY, &preonly));
+  PetscCall(PetscOptionsHasName(NULL, prefix, "-ksp_initial_guess_nonzero", &user));
+  if (preonly && !user) PetscCall(KSPSetInitialGuessNonzero(ksp, PETSC_FALSE));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

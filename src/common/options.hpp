@@ -22,10 +22,25 @@ PetscErrorCode OptionRequireNonNegative(const char *name, PetscReal v);
 // Checks -<prefix>ksp_type and -<prefix>pc_type against PETSc's registered types, naming the option.
 PetscErrorCode SolverCheckTypes(const char *prefix);
 
+// Prints the Krylov methods and preconditioners this PETSc registers, as -ppe_ksp_type / -ppe_pc_type lists
+// (for -help).
+PetscErrorCode SolverHelpTypes(MPI_Comm comm);
+
+// Sets ksp up on the operators it holds (KSPSetUp, KSPSetUpOnBlocks, and one preconditioner application,
+// which some PETSc types need before they fail) with PETSc's errors caught on every rank: a solver the
+// options make impossible becomes one input-error line naming the -<prefix>ksp_type / -<prefix>pc_type in
+// force and PETSc's own message, where PETSc would otherwise stop with exit 2 at the first solve. grid: the
+// KSP has a DMDA hierarchy for PCMG (without one PCMG segfaults in PETSc 3.18, so it is refused before).
+PetscErrorCode SolverSetUp(KSP ksp, bool grid);
+
 // The pressure solver both methods share: a KSP with prefix ppe_ and the project's defaults (CG, hypre
 // BoomerAMG or GAMG without hypre, the true residual norm, rtol 1e-8, the last pressure as initial guess),
 // then the user's options.
 PetscErrorCode PpeKspCreate(MPI_Comm comm, KSP *ksp);
+// After KSPSetFromOptions: drops a default of the project's that the Krylov method in force cannot take,
+// unless the user set it: a norm it cannot measure (the true residual, set for CG: MINRES has the
+// preconditioned norm only, PREONLY none), a nonzero initial guess (PREONLY refuses one).
+PetscErrorCode SolverFitDefaults(KSP ksp);
 // Splits "a,b,c" into its items (empty items dropped).
 std::vector<std::string> SplitList(const std::string &s);
 

@@ -59,8 +59,7 @@ PetscErrorCode Projection::SetUp(const LesGrid &g, Vec RHOl) {
   // build its aggregates from a graph without edges.)
   PetscCall(Assemble(g, RHOl));
   PetscCall(KSPSetOperators(ksp_, A_, A_));
-  PetscCall(KSPSetUp(ksp_));
-  PetscCall(KSPSetUpOnBlocks(ksp_));
+  PetscCall(SolverSetUp(ksp_, false));
   if (closed) {
     PetscCall(MatNullSpaceCreate(PETSC_COMM_WORLD, PETSC_TRUE, 0, NULL, &ns_));
     PetscCall(MatSetNullSpace(A_, ns_));

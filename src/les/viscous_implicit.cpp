@@ -22,13 +22,13 @@ PetscErrorCode ImplicitViscous::SetUp(const LesGrid &g, bool harmonic) {
   PetscCall(KSPSetTolerances(ksp_, 1e-8, 1e-50, PETSC_DEFAULT, 1000));
   PetscCall(KSPSetInitialGuessNonzero(ksp_, PETSC_TRUE));
   PetscCall(KSPSetFromOptions(ksp_));
+  PetscCall(SolverFitDefaults(ksp_));
   // Set the solver up once on the identity, so that options read only at set-up (sub-solvers, -pc_hypre_*)
   // are read now, before the driver checks for unused options.
   PetscCall(MatZeroEntries(A_));
   PetscCall(MatShift(A_, 1.0));
   PetscCall(KSPSetOperators(ksp_, A_, A_));
-  PetscCall(KSPSetUp(ksp_));
-  PetscCall(KSPSetUpOnBlocks(ksp_));
+  PetscCall(SolverSetUp(ksp_, false));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

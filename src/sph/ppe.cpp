@@ -73,8 +73,7 @@ PetscErrorCode Ppe::SetUp(const Particles &P, const PpeSystem &s) {
   PetscCall(PpeKspCreate(P.comm, &ksp_));
   PetscCall(Assemble(P, s));
   PetscCall(KSPSetOperators(ksp_, A_, A_));
-  PetscCall(KSPSetUp(ksp_));
-  PetscCall(KSPSetUpOnBlocks(ksp_));
+  PetscCall(SolverSetUp(ksp_, false));
   // The first real solve starts from a new KSP: set up on this placeholder system (the identity), GAMG kept
   // choices from it that cost 4x the iterations on every later matrix (44 CG iterations a step in the lock
   // exchange at dx = 1 cm against 10).
