@@ -7,6 +7,7 @@ add_library(dcflow_core STATIC
   common/driver.cpp
   common/methods.cpp
   les/grid.cpp
+  les/ppe_multigrid.cpp
   les/plic.cpp
   les/vof.cpp
   les/momentum.cpp

@@ -330,3 +330,22 @@ endforeach()
 # Every PC type this PETSc registers and ten Krylov methods, on a small case per method (about a minute).
 dcflow_test(cli_solver_walk cli ${DCFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/solver_walk.py ${DCFLOW}
             "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/solver_walk -n 1 --timeout 60)
+# Geometric multigrid on the LES pressure grid (src/les/ppe_multigrid.cpp): the issue's segfaulting options on 1
+# and 2 ranks, and the dam break's 1000:1 jump with the default levels (measured 2026-12-23: 6-7 CG iterations a
+# step at 200 x 20 and 160 x 60, against 88 with one level).
+foreach(n 1 2)
+  set(l cli)
+  if(n EQUAL 2)
+    set(l "cli;mpi2")
+  endif()
+  dcflow_test(cli_ppe_mg_les_n${n} "${l}" ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n ${n}
+              --exit 3 --out ${CMAKE_CURRENT_BINARY_DIR}/ppe_mg_les_n${n} --expect steps=5,5
+              --expect diag.ppe_iterations.max=1,15 -- ${LOCK} -ppe_pc_type mg -ppe_pc_mg_levels 3
+              -ppe_pc_mg_galerkin pmat -max_steps 5)
+  dcflow_test(cli_ppe_mg_dam_break_n${n} "${l}" ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}"
+              -n ${n} --exit 3 --out ${CMAKE_CURRENT_BINARY_DIR}/ppe_mg_dam_n${n} --expect steps=5,5
+              --expect diag.ppe_iterations.max=1,15 -- -options_file ${OPTS}/scenes/dam_break.opts
+              -options_file ${OPTS}/methods/les.opts -les_nx 160 -les_ny 60 -ppe_pc_type mg -max_steps 5)
+endforeach()
+cli_error(ppe_mg_levels 1 "option -ppe_pc_mg_levels 5: the 200 x 20 pressure grid on 1 x 1 ranks halves at most 2 times"
+          ${LOCK} -ppe_pc_type mg -ppe_pc_mg_levels 5)

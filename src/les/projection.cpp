@@ -2,6 +2,7 @@
 #include "common/log.hpp"
 #include "common/options.hpp"
 #include "les/momentum.hpp"
+#include "les/ppe_multigrid.hpp"
 #include <string>
 
 namespace dcflow {
@@ -59,7 +60,9 @@ PetscErrorCode Projection::SetUp(const LesGrid &g, Vec RHOl) {
   // build its aggregates from a graph without edges.)
   PetscCall(Assemble(g, RHOl));
   PetscCall(KSPSetOperators(ksp_, A_, A_));
-  PetscCall(SolverSetUp(ksp_, false));
+  bool grid;
+  PetscCall(PpeMultigridSetUp(ksp_, g.dap, &grid));
+  PetscCall(SolverSetUp(ksp_, grid));
   if (closed) {
     PetscCall(MatNullSpaceCreate(PETSC_COMM_WORLD, PETSC_TRUE, 0, NULL, &ns_));
     PetscCall(MatSetNullSpace(A_, ns_));
