@@ -40,8 +40,8 @@ PetscErrorCode Prolongation(DM fine, DM coarse, Mat *P) {
   PetscCall(c.Init(coarse));
   PetscCall(DMDAGetInfo(fine, NULL, &mf, &nf, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL));
   PetscCall(DMDAGetInfo(coarse, NULL, &mc, &nc, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL));
-  PetscCheck(mf == 2 * mc && nf == 2 * nc, PETSC_COMM_WORLD, PETSC_ERR_PLIB, "coarse grid %d x %d is not half of %d x %d",
-             (int)mc, (int)nc, (int)mf, (int)nf);
+  PetscCheck(mf == 2 * mc && nf == 2 * nc, PETSC_COMM_WORLD, PETSC_ERR_PLIB,
+             "coarse grid %d x %d is not half of %d x %d", (int)mc, (int)nc, (int)mf, (int)nf);
   PetscCall(DMDAGetCorners(fine, &xs, &ys, NULL, &xm, &ym, NULL));
   PetscCall(DMDAGetCorners(coarse, NULL, NULL, NULL, &cxm, &cym, NULL));
   PetscCall(MatCreate(PetscObjectComm((PetscObject)fine), P));
@@ -101,10 +101,11 @@ PetscErrorCode PpeMultigridSetUp(KSP ksp, DM dap, bool *grid) {
   PetscCall(PCSetFromOptions(pc));
   PetscCall(PCMGGetLevels(pc, &levels));
   const PetscInt most = Halvings(mx, my, px, py, 1);
-  DcCheckInput(levels >= 1 && levels - 1 <= most,
-               "option -%spc_mg_levels %d: the %d x %d pressure grid on %d x %d ranks halves at most %d times "
-               "(both cell counts even at every level, a cell per rank on the coarsest): use 1 to %d",
-               prefix, (int)levels, (int)mx, (int)my, (int)px, (int)py, (int)most, (int)most + 1);
+  DcCheckInput(
+      levels >= 1 && levels - 1 <= most,
+      "option -%spc_mg_levels %d: the %d x %d pressure grid on %d x %d ranks halves at most %d times "
+      "(both cell counts even at every level, a cell per rank on the coarsest): use 1 to %d",
+      prefix, (int)levels, (int)mx, (int)my, (int)px, (int)py, (int)most, (int)most + 1);
   DM fine = dap;
   PetscCall(PetscObjectReference((PetscObject)fine));
   for (PetscInt l = levels - 1; l > 0; --l) {
