@@ -349,3 +349,25 @@ foreach(n 1 2)
 endforeach()
 cli_error(ppe_mg_levels 1 "option -ppe_pc_mg_levels 5: the 200 x 20 pressure grid on 1 x 1 ranks halves at most 2 times"
           ${LOCK} -ppe_pc_type mg -ppe_pc_mg_levels 5)
+# Options PETSc reads only when solving are accepted (SolverSetUp's silent solve of a zero system reads them
+# before the unused-option check); a misspelled solver option is still refused, with the closest name PETSc knows.
+foreach(m les sph)
+  set(o ${LOCK})
+  if(m STREQUAL "sph")
+    set(o ${SPH_LOCK})
+  endif()
+  dcflow_test(cli_ppe_solve_time_options_${m} cli ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 1
+              --exit 3 --out ${CMAKE_CURRENT_BINARY_DIR}/ppe_solve_time_${m} --expect steps=2,2 -- ${o}
+              -ppe_ksp_converged_reason -ppe_ksp_monitor_true_residual -ppe_ksp_view ::ascii_info_detail
+              -ppe_pc_hypre_boomeramg_print_statistics -max_steps 2)
+endforeach()
+dcflow_test(cli_ppe_converged_reason_failed_n2 "cli;mpi2" ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}"
+            -n 2 --exit 3 --out ${CMAKE_CURRENT_BINARY_DIR}/ppe_reason_failed --expect steps=2,2 -- ${LOCK}
+            -ppe_ksp_converged_reason ::failed -max_steps 2)
+dcflow_test(cli_mom_converged_reason cli ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 1 --exit 3
+            --out ${CMAKE_CURRENT_BINARY_DIR}/mom_reason --expect steps=2,2 -- ${LOCK} -les_viscous implicit
+            -mom_ksp_converged_reason -max_steps 2)
+cli_error(misspelled_solver_option_n2 2 "option -ppe_ksp_rtoll was not used.*did you mean -ppe_ksp_rtol\\?$"
+          ${LOCK} -ppe_ksp_rtoll 1e-6)
+cli_error(misspelled_mom_option 1 "option -mom_ksp_rtoll was not used.*did you mean -mom_ksp_rtol\\?$" ${LOCK}
+          -les_viscous implicit -mom_ksp_rtoll 1e-3)

@@ -464,12 +464,18 @@ PetscErrorCode Run::Main(int *exit_code) {
   std::vector<std::string> unused;
   PetscCall(OptionsUnused(&unused));
   if (!unused.empty()) {
-    std::string list;
-    for (const auto &u : unused) list += (list.empty() ? "" : " ") + u;
+    std::string list, hints;
+    for (const auto &u : unused) {
+      std::string best;
+      PetscCall(OptionSuggest(u, &best));
+      list += (list.empty() ? "" : " ") + u;
+      if (!best.empty()) hints += (hints.empty() ? "; did you mean " : ", ") + best;
+    }
+    if (!hints.empty()) hints += "?";
     DcCheckInput(false,
                  "option %s was not used by this run (misspelled, or not for -method %s and -effects %s? "
-                 "see -help)",
-                 list.c_str(), opt_.method.c_str(), scene_.effects.Joined().c_str());
+                 "see -help)%s",
+                 list.c_str(), opt_.method.c_str(), scene_.effects.Joined().c_str(), hints.c_str());
   }
   if (opt_.dt_min == 0) opt_.dt_min = 1e-9 * scene_.t_end;
   if (opt_.diagnostics_every == 0) opt_.diagnostics_every = scene_.t_end / 2000;

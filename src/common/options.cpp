@@ -1,13 +1,23 @@
 #include "common/options.hpp"
 #include <petsc/private/kspimpl.h> // the table of norms a KSP type supports: PETSc 3.18 has no public query
 #include <petscksp.h>
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
+#include <cstdarg>
+#include <cstdio>
+#include <map>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
 
 namespace dcflow {
+
+// Replaces PetscVFPrintf while PETSc's printing is to be discarded.
+static PetscErrorCode DiscardPrintf(FILE *, const char[], va_list) {
+  return 0;
+}
 
 static bool ParseReal(const char *s, double *v) {
   char *end = nullptr;
@@ -132,6 +142,111 @@ PetscErrorCode OptionsUnused(std::vector<std::string> *names) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+namespace {
+
+// Collects what -help would print while the handler is pushed (PetscHelpPrintf), and nothing else.
+std::string *g_help_text = nullptr;
+
+PetscErrorCode CollectHelp(MPI_Comm, const char format[], ...) {
+  char line[4096];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(line, sizeof line, format, args);
+  va_end(args);
+  if (g_help_text) *g_help_text += line;
+  return 0;
+}
+
+PetscErrorCode SolverOptionNamesOnce(const char *prefix, const std::string &scratch,
+                                     std::vector<std::string> *names) {
+  PetscOptions db;
+  KSP ksp;
+  PC pc;
+  char kt[256] = KSPCG, pt[256] = PCHYPRE;
+  PetscBool set, hypre;
+  std::string text;
+  PetscFunctionBeginUser;
+  PetscCall(PetscHasExternalPackage("hypre", &hypre));
+  if (!hypre) PetscCall(PetscStrncpy(pt, PCGAMG, sizeof pt));
+  PetscCall(PetscOptionsGetString(NULL, prefix, "-ksp_type", kt, sizeof kt, &set));
+  PetscCall(PetscOptionsGetString(NULL, prefix, "-pc_type", pt, sizeof pt, &set));
+  PetscCall(PetscOptionsCreate(&db));
+  PetscCall(PetscOptionsSetValue(db, "-help", NULL));
+  PetscCall(KSPCreate(PETSC_COMM_SELF, &ksp));
+  PetscCall(PetscObjectSetOptions((PetscObject)ksp, db));
+  PetscCall(KSPSetOptionsPrefix(ksp, scratch.c_str()));
+  PetscCall(KSPGetPC(ksp, &pc));
+  auto help = PetscHelpPrintf;
+  auto print = PetscVFPrintf;
+  g_help_text = &text, PetscHelpPrintf = CollectHelp, PetscVFPrintf = DiscardPrintf;
+  // Types the user named but PETSc refuses were refused earlier; here only the names matter.
+  PetscCall(PetscPushErrorHandler(PetscIgnoreErrorHandler, NULL));
+  PetscErrorCode ierr = KSPSetType(ksp, kt);
+  if (!ierr) ierr = PCSetType(pc, pt);
+  if (!ierr) ierr = KSPSetFromOptions(ksp);
+  PetscCall(PetscPopErrorHandler());
+  g_help_text = nullptr, PetscHelpPrintf = help, PetscVFPrintf = print;
+  PetscCall(KSPDestroy(&ksp));
+  PetscCall(PetscOptionsDestroy(&db));
+  const std::string lead = "-" + scratch;
+  for (size_t k = text.find(lead); k != std::string::npos; k = text.find(lead, k + 1)) {
+    const size_t e = text.find_first_of(" :<\n", k);
+    const size_t b = k + lead.size();
+    names->push_back(std::string("-") + prefix + text.substr(b, e == std::string::npos ? e : e - b));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// The option names a KSP with this prefix reads when set from options, with the Krylov method and
+// preconditioner the user's database names (else CG and hypre): PETSc's own -help text of a scratch KSP that
+// has a database of its own holding only -help (the user's is neither read nor written). The scratch KSP's
+// prefix is its own: PETSc prints an object's help once per prefix and run, and counts the run's real KSP
+// as printed. Once per prefix and run.
+PetscErrorCode SolverOptionNames(const char *prefix, std::vector<std::string> *names) {
+  static std::map<std::string, std::vector<std::string>> known;
+  const std::string scratch = std::string("dcflow_help_") + prefix;
+  PetscFunctionBeginUser;
+  if (!known.count(prefix)) PetscCall(SolverOptionNamesOnce(prefix, scratch, &known[prefix]));
+  names->insert(names->end(), known[prefix].begin(), known[prefix].end());
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+size_t EditDistance(const std::string &a, const std::string &b) {
+  std::vector<size_t> d(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) d[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = d[0];
+    d[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = d[j];
+      d[j] = std::min({d[j] + 1, d[j - 1] + 1, diag + (std::tolower(a[i - 1]) != std::tolower(b[j - 1]))});
+      diag = up;
+    }
+  }
+  return d[b.size()];
+}
+
+} // namespace
+
+PetscErrorCode OptionSuggest(const std::string &name, std::string *best) {
+  std::vector<std::string> names;
+  PetscFunctionBeginUser;
+  best->clear();
+  for (const char *prefix : {"ppe_", "mom_"})
+    if (name.rfind(std::string("-") + prefix, 0) == 0) PetscCall(SolverOptionNames(prefix, &names));
+  // The solve-time options PETSc reads outside KSPSetFromOptions, which -help does not list.
+  for (const char *o : {"ksp_converged_reason", "ksp_view", "ksp_view_pre", "ksp_view_final_residual",
+                        "ksp_view_mat", "ksp_view_rhs", "ksp_view_solution", "ksp_view_eigenvalues"})
+    for (const char *prefix : {"ppe_", "mom_"})
+      if (name.rfind(std::string("-") + prefix, 0) == 0) names.push_back(std::string("-") + prefix + o);
+  size_t dmin = std::max<size_t>(3, name.size() / 4) + 1;
+  for (const auto &n : names) {
+    const size_t d = EditDistance(name, n);
+    if (d < dmin) dmin = d, *best = n;
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode OptionsAll(std::vector<std::pair<std::string, std::string>> *pairs) {
   char *all;
   PetscFunctionBeginUser;
@@ -252,17 +367,30 @@ PetscErrorCode SolverSetUp(KSP ksp, bool grid) {
                "%s: a dense SVD of %lld unknowns is refused above %lld (O(n^3) per set-up); try lu, cholesky "
                "or an AMG",
                what.c_str(), (long long)n, (long long)svd_max);
-  Vec x, y;
+  Vec x, y, zero;
   PetscCall(MatCreateVecs(P, &x, &y));
+  PetscCall(VecDuplicate(x, &zero));
   PetscCall(VecSet(x, 1.0));
+  PetscCall(VecSet(zero, 0.0));
   CaughtError caught;
   PetscCall(PetscPushErrorHandler(CatchError, &caught));
   PetscErrorCode ierr = KSPSetUp(ksp);
   if (!ierr) ierr = KSPSetUpOnBlocks(ksp);
   if (!ierr) ierr = PCApply(pc, x, y);
+  if (!ierr) {
+    // A solve of A y = 0 from y = 0 with PETSc's printing discarded: PETSc reads its solve-time options
+    // (-ksp_converged_reason, -ksp_view_*, ...) now, before the driver's unused-option check, and the run's
+    // output shows only its real solves.
+    auto print = PetscVFPrintf;
+    PetscVFPrintf = DiscardPrintf;
+    ierr = VecSet(y, 0.0);
+    if (!ierr) ierr = KSPSolve(ksp, zero, y);
+    PetscVFPrintf = print;
+  }
   PetscCall(PetscPopErrorHandler());
   PetscCall(VecDestroy(&x));
   PetscCall(VecDestroy(&y));
+  PetscCall(VecDestroy(&zero));
   // Raised on one rank or all: the lowest failing rank's message, on every rank.
   PetscMPIInt mine = ierr ? rank : size;
   PetscCallMPI(MPI_Allreduce(&mine, &root, 1, MPI_INT, MPI_MIN, comm));

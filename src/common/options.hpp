@@ -29,8 +29,11 @@ PetscErrorCode SolverHelpTypes(MPI_Comm comm);
 // Sets ksp up on the operators it holds (KSPSetUp, KSPSetUpOnBlocks, and one preconditioner application,
 // which some PETSc types need before they fail) with PETSc's errors caught on every rank: a solver the
 // options make impossible becomes one input-error line naming the -<prefix>ksp_type / -<prefix>pc_type in
-// force and PETSc's own message, where PETSc would otherwise stop with exit 2 at the first solve. grid: the
-// KSP has a DMDA hierarchy for PCMG (without one PCMG segfaults in PETSc 3.18, so it is refused before).
+// force and PETSc's own message, where PETSc would otherwise stop with exit 2 at the first solve. Then one
+// silent solve of a zero system, so that the options PETSc reads only when solving
+// (-<prefix>ksp_converged_reason,
+// -<prefix>ksp_view_*) count as used at the driver's unused-option check. grid: the KSP has a DMDA hierarchy
+// for PCMG (without one PCMG segfaults in PETSc 3.18, so it is refused before).
 PetscErrorCode SolverSetUp(KSP ksp, bool grid);
 
 // The pressure solver both methods share: a KSP with prefix ppe_ and the project's defaults (CG, hypre
@@ -47,6 +50,10 @@ std::vector<std::string> SplitList(const std::string &s);
 // Options set by the user (command line or files) that no object queried. PETSc's finalize-time options are
 // queried first so they never count.
 PetscErrorCode OptionsUnused(std::vector<std::string> *names);
+
+// The known option closest to a misspelled one (by edit distance, for the solver prefixes ppe_ and mom_:
+// the names PETSc's -help gives for the KSP in force, and its solve-time options), or "" when none is close.
+PetscErrorCode OptionSuggest(const std::string &name, std::string *best);
 
 // All options in the database as "name value" pairs (for summary.json).
 PetscErrorCode OptionsAll(std::vector<std::pair<std::string, std::string>> *pairs);
