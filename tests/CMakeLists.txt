@@ -371,3 +371,15 @@ cli_error(misspelled_solver_option_n2 2 "option -ppe_ksp_rtoll was not used.*did
           ${LOCK} -ppe_ksp_rtoll 1e-6)
 cli_error(misspelled_mom_option 1 "option -mom_ksp_rtoll was not used.*did you mean -mom_ksp_rtol\\?$" ${LOCK}
           -les_viscous implicit -mom_ksp_rtoll 1e-3)
+# The LES's BoomerAMG smoother default (Chebyshev) reaches the PC without being written into the user's database
+# (summary.json's options are the user's alone), and the user's relax type wins.
+set(CHEBY ${CMAKE_CURRENT_BINARY_DIR}/ppe_cheby)
+dcflow_test(cli_ppe_boomeramg_default cli sh -c "rm -rf ${CHEBY} ${CHEBY}_user
+${MPIRUN_STR} -n 1 ${DCFLOW} ${LOCK_STR} -max_steps 1 -ppe_ksp_view -output_dir ${CHEBY} > ${CHEBY}.log 2>&1
+test $? -eq 3 || exit 1
+grep -q 'Relax down  *Chebyshev' ${CHEBY}.log || exit 1
+grep -q relax_type ${CHEBY}/summary.json && exit 1
+${MPIRUN_STR} -n 1 ${DCFLOW} ${LOCK_STR} -max_steps 1 -ppe_ksp_view -output_dir ${CHEBY}_user \\
+  -ppe_pc_hypre_boomeramg_relax_type_all symmetric-SOR/Jacobi > ${CHEBY}_user.log 2>&1
+test $? -eq 3 || exit 1
+grep -q 'Relax down  *symmetric-SOR/Jacobi' ${CHEBY}_user.log")

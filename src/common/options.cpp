@@ -404,7 +404,7 @@ PetscErrorCode SolverSetUp(KSP ksp, bool grid) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode PpeKspCreate(MPI_Comm comm, KSP *ksp) {
+PetscErrorCode PpeKspCreate(MPI_Comm comm, KSP *ksp, const char *boomeramg_defaults) {
   PC pc;
   PetscBool hypre;
   PetscFunctionBeginUser;
@@ -414,6 +414,20 @@ PetscErrorCode PpeKspCreate(MPI_Comm comm, KSP *ksp) {
   PetscCall(KSPGetPC(*ksp, &pc));
   PetscCall(PetscHasExternalPackage("hypre", &hypre));
   PetscCall(PCSetType(pc, hypre ? PCHYPRE : PCGAMG));
+  char htype[64] = "boomeramg";
+  PetscBool set;
+  PetscCall(PetscOptionsGetString(NULL, "ppe_", "-pc_hypre_type", htype, sizeof htype, &set));
+  if (hypre && boomeramg_defaults && !std::strcmp(htype, "boomeramg")) {
+    // PCHYPRE has no setters for BoomerAMG's parameters: the defaults reach the object as options from a
+    // database of their own (PCSetFromOptions on it), before the user's options are read from theirs.
+    PetscOptions db;
+    PetscCall(PetscOptionsCreate(&db));
+    PetscCall(PetscOptionsInsertString(db, boomeramg_defaults));
+    PetscCall(PetscObjectSetOptions((PetscObject)pc, db));
+    PetscCall(PCSetFromOptions(pc));
+    PetscCall(PetscObjectSetOptions((PetscObject)pc, NULL));
+    PetscCall(PetscOptionsDestroy(&db));
+  }
   PetscCall(KSPSetNormType(*ksp, KSP_NORM_UNPRECONDITIONED)); // the true residual, not AMG's (notes)
   PetscCall(KSPSetTolerances(*ksp, 1e-8, 1e-50, PETSC_DEFAULT, 500));
   PetscCall(KSPSetInitialGuessNonzero(*ksp, PETSC_TRUE));

@@ -38,8 +38,10 @@ PetscErrorCode SolverSetUp(KSP ksp, bool grid);
 
 // The pressure solver both methods share: a KSP with prefix ppe_ and the project's defaults (CG, hypre
 // BoomerAMG or GAMG without hypre, the true residual norm, rtol 1e-8, the last pressure as initial guess),
-// then the user's options.
-PetscErrorCode PpeKspCreate(MPI_Comm comm, KSP *ksp);
+// then the user's options. boomeramg_defaults: options (with the ppe_ prefix) for BoomerAMG that the caller
+// prefers to hypre's, applied to the PC before the user's options (which win) and not written into the
+// user's database; skipped when the user picks another -ppe_pc_hypre_type.
+PetscErrorCode PpeKspCreate(MPI_Comm comm, KSP *ksp, const char *boomeramg_defaults = nullptr);
 // After KSPSetFromOptions: drops a default of the project's that the Krylov method in force cannot take,
 // unless the user set it: a norm it cannot measure (the true residual, set for CG: MINRES has the
 // preconditioned norm only, PREONLY none), a nonzero initial guess (PREONLY refuses one).

@@ -15,31 +15,13 @@ PetscErrorCode Projection::SetUp(const LesGrid &g, Vec RHOl) {
   PetscCall(DMCreateMatrix(g.dap, &A_));
   PetscCall(DMCreateGlobalVector(g.dap, &b_));
   PetscCall(VecDuplicate(b_, &x_));
-  PetscCall(PpeKspCreate(PETSC_COMM_WORLD, &ksp_));
-  // BoomerAMG's smoother here: Chebyshev (hypre relax type 16), unless the command line names one. On the
-  // 1500 x 300 lock exchange it needs the same 5.1 iterations per step on 1 and 2 ranks, where hypre's
-  // default hybrid symmetric Gauss-Seidel / Jacobi (Jacobi across the rank boundary) needs 5.1 and 5.5, and
-  // it is faster on both: 232.8 / 128.5 against 279.8 / 159.0 ms per step in the same window
-  // (bench/results/les_bench_1500_cheby.md, les_bench_1500_sor.md).
-  {
-    PC pc;
-    PetscBool hypre, user = PETSC_FALSE;
-    PetscCall(KSPGetPC(ksp_, &pc));
-    PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCHYPRE, &hypre));
-    for (const char *o :
-         {"-ppe_pc_hypre_boomeramg_relax_type_all", "-ppe_pc_hypre_boomeramg_relax_type_down",
-          "-ppe_pc_hypre_boomeramg_relax_type_up", "-ppe_pc_hypre_boomeramg_relax_type_coarse"}) {
-      PetscBool set;
-      PetscCall(PetscOptionsHasName(NULL, NULL, o, &set));
-      user = (PetscBool)(user || set);
-    }
-    const char *htype = nullptr;
-    if (hypre) PetscCall(PCHYPREGetType(pc, &htype));
-    if (hypre && !user && htype && std::string(htype) == "boomeramg") {
-      PetscCall(PetscOptionsSetValue(NULL, "-ppe_pc_hypre_boomeramg_relax_type_all", "Chebyshev"));
-      PetscCall(PCSetFromOptions(pc));
-    }
-  }
+  // BoomerAMG's smoother here: Chebyshev (hypre relax type 16), a code default the user's
+  // -ppe_pc_hypre_boomeramg_relax_type_* options override. On the 1500 x 300 lock exchange it needs the
+  // same 5.1 iterations per step on 1 and 2 ranks, where hypre's default hybrid symmetric Gauss-Seidel /
+  // Jacobi (Jacobi across the rank boundary) needs 5.1 and 5.5, and it is faster on both: 232.8 / 128.5
+  // against 279.8 / 159.0 ms per step in the same window (bench/results/les_bench_1500_cheby.md,
+  // les_bench_1500_sor.md).
+  PetscCall(PpeKspCreate(PETSC_COMM_WORLD, &ksp_, "-ppe_pc_hypre_boomeramg_relax_type_all Chebyshev"));
   PetscCall(OptionCheckReal("-les_ppe_reuse_growth"));
   PetscOptionsBegin(PETSC_COMM_WORLD, NULL, "VOF-LES pressure solve", "LES");
   PetscCall(PetscOptionsBool("-les_ppe_reuse_pc",
