@@ -383,3 +383,7 @@ ${MPIRUN_STR} -n 1 ${DCFLOW} ${LOCK_STR} -max_steps 1 -ppe_ksp_view -output_dir 
   -ppe_pc_hypre_boomeramg_relax_type_all symmetric-SOR/Jacobi > ${CHEBY}_user.log 2>&1
 test $? -eq 3 || exit 1
 grep -q 'Relax down  *symmetric-SOR/Jacobi' ${CHEBY}_user.log")
+# The multigrid recipe runs (its options all used) under the VOF-LES.
+dcflow_test(cli_ppe_mg_recipe cli ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 1 --exit 3
+            --out ${CMAKE_CURRENT_BINARY_DIR}/ppe_mg_recipe --expect steps=3,3 --expect diag.ppe_iterations.max=1,15
+            -- ${LOCK} -options_file ${OPTS}/solvers/ppe_mg.opts -max_steps 3)
