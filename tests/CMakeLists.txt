@@ -387,3 +387,9 @@ grep -q 'Relax down  *symmetric-SOR/Jacobi' ${CHEBY}_user.log")
 dcflow_test(cli_ppe_mg_recipe cli ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 1 --exit 3
             --out ${CMAKE_CURRENT_BINARY_DIR}/ppe_mg_recipe --expect steps=3,3 --expect diag.ppe_iterations.max=1,15
             -- ${LOCK} -options_file ${OPTS}/solvers/ppe_mg.opts -max_steps 3)
+# Multigrid nested in another preconditioner has no hierarchy (PCMG without one segfaults with 2 levels); a
+# user's nonzero initial guess for preonly is refused by name (PETSc's own message spans two lines).
+cli_error(ppe_nested_mg 1 "option -ppe_ksp_pc_type mg: multigrid inside another solver has no grid hierarchy"
+          ${LOCK} -ppe_pc_type ksp -ppe_ksp_pc_type mg -ppe_ksp_pc_mg_levels 2)
+cli_error(ppe_preonly_guess 1 "option -ppe_ksp_initial_guess_nonzero: -ppe_ksp_type preonly applies" ${LOCK}
+          -ppe_ksp_type preonly -ppe_pc_type lu -ppe_ksp_initial_guess_nonzero)

@@ -342,7 +342,9 @@ PetscErrorCode SolverSetUp(KSP ksp, bool grid) {
   PetscInt n;
   PetscBool mg, svd, server;
   std::string what;
+  const char *prefix;
   PetscFunctionBeginUser;
+  PetscCall(KSPGetOptionsPrefix(ksp, &prefix));
   PetscCall(SolverInForce(ksp, &what));
   PetscCall(KSPGetPC(ksp, &pc));
   PetscCall(KSPGetOperators(ksp, NULL, &P));
@@ -358,6 +360,21 @@ PetscErrorCode SolverSetUp(KSP ksp, bool grid) {
       !server || size == 1,
       "%s: the MPI linear-solver server is for sequential programs; dcflow solves in parallel already",
       what.c_str());
+  // Multigrid inside another preconditioner (-ppe_ksp_pc_type mg, -ppe_mg_coarse_pc_type mg, ...) gets no
+  // hierarchy from us, and PCMG without one segfaults with more than one level: refuse it wherever the
+  // prefix's options put it.
+  std::vector<std::pair<std::string, std::string>> all;
+  PetscCall(OptionsAll(&all));
+  const std::string lead = std::string("-") + (prefix ? prefix : ""), top = lead + "pc_type";
+  for (const auto &[name, value] : all) {
+    const bool pc_type = name.size() > top.size() && name.rfind(lead, 0) == 0 &&
+                         name.compare(name.size() - 7, 7, "pc_type") == 0;
+    DcCheckInput(
+        !pc_type || (value != PCMG && value != PCEXOTIC),
+        "option %s %s: multigrid inside another solver has no grid hierarchy here (only %s mg on the "
+        "VOF-LES pressure grid has one); try gamg or hypre",
+        name.c_str(), value.c_str(), top.c_str());
+  }
   DcCheckInput(
       grid || !mg,
       "%s: geometric multigrid needs a grid hierarchy, and this solve has none (its unknowns are not "
@@ -452,6 +469,12 @@ PetscErrorCode SolverFitDefaults(KSP ksp) {
   PetscCall(PetscObjectTypeCompare((PetscObject)ksp, KSPPREONLY, &preonly));
   PetscCall(PetscOptionsHasName(NULL, prefix, "-ksp_initial_guess_nonzero", &user));
   if (preonly && !user) PetscCall(KSPSetInitialGuessNonzero(ksp, PETSC_FALSE));
+  PetscBool guess;
+  PetscCall(KSPGetInitialGuessNonzero(ksp, &guess));
+  DcCheckInput(!preonly || !guess,
+               "option -%sksp_initial_guess_nonzero: -%sksp_type preonly applies the preconditioner once and "
+               "takes no initial guess (richardson iterates from one)",
+               prefix, prefix);
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
