@@ -348,3 +348,91 @@ cli_error(memory_grid 2 "the run needs about 3.. GB of memory on a node" ${LOCK}
 cli_error(memory_limit 1 "more than the 0.002 GB of -memory_limit" ${LOCK} -memory_limit 0.002)
 cli_error(memory_particles 1 "the run needs about .* GB of memory" -options_file ${OPTS}/scenes/lock_exchange.opts
           -options_file ${OPTS}/methods/sph.opts -sph_dx 1e-4)
+
+# --- solvers (issue 32): every -ppe_ksp_type / -ppe_pc_type runs or is refused in one line ----------------------
+set(SPH_LOCK -options_file ${OPTS}/scenes/lock_exchange.opts -options_file ${OPTS}/methods/sph.opts -sph_dx 0.02)
+cli_error(ppe_mg_sph 1 "option -ppe_pc_type mg \\(with -ppe_ksp_type cg\\): geometric multigrid needs a grid"
+          ${SPH_LOCK} -ppe_pc_type mg)
+cli_error(ppe_composite_n2 2 "option -ppe_pc_type composite \\(with -ppe_ksp_type cg\\): PETSc cannot set"
+          ${LOCK} -ppe_pc_type composite)
+cli_error(ppe_fieldsplit 1 "option -ppe_pc_type fieldsplit \\(with -ppe_ksp_type cg\\): PETSc cannot set"
+          ${LOCK} -ppe_pc_type fieldsplit)
+cli_error(ppe_fieldsplit_sph 1 "option -ppe_pc_type fieldsplit" ${SPH_LOCK} -ppe_pc_type fieldsplit)
+cli_error(ppe_svd_sph 1 "option -ppe_pc_type svd \\(with -ppe_ksp_type cg\\): a dense SVD of [0-9]+ unknowns is refused"
+          ${SPH_LOCK} -ppe_pc_type svd)
+# MINRES measures the preconditioned norm only: the true-residual default of CG is not forced on it.
+foreach(m les sph)
+  set(o ${LOCK})
+  if(m STREQUAL "sph")
+    set(o ${SPH_LOCK})
+  endif()
+  dcflow_test(cli_ppe_minres_${m} cli ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 1 --exit 3
+              --out ${CMAKE_CURRENT_BINARY_DIR}/ppe_minres_${m} --expect steps=3,3 -- ${o} -ppe_ksp_type minres
+              -max_steps 3)
+endforeach()
+# Every PC type this PETSc registers and ten Krylov methods, on a small case per method (about a minute).
+dcflow_test(cli_solver_walk cli ${DCFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/solver_walk.py ${DCFLOW}
+            "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/solver_walk -n 1 --timeout 60)
+# Geometric multigrid on the LES pressure grid (src/les/ppe_multigrid.cpp): the issue's segfaulting options on 1
+# and 2 ranks, and the dam break's 1000:1 jump with the default levels (measured 2026-12-23: 6-7 CG iterations a
+# step at 200 x 20 and 160 x 60, against 88 with one level).
+foreach(n 1 2)
+  set(l cli)
+  if(n EQUAL 2)
+    set(l "cli;mpi2")
+  endif()
+  dcflow_test(cli_ppe_mg_les_n${n} "${l}" ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n ${n}
+              --exit 3 --out ${CMAKE_CURRENT_BINARY_DIR}/ppe_mg_les_n${n} --expect steps=5,5
+              --expect diag.ppe_iterations.max=1,15 -- ${LOCK} -ppe_pc_type mg -ppe_pc_mg_levels 3
+              -ppe_pc_mg_galerkin pmat -max_steps 5)
+  dcflow_test(cli_ppe_mg_dam_break_n${n} "${l}" ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}"
+              -n ${n} --exit 3 --out ${CMAKE_CURRENT_BINARY_DIR}/ppe_mg_dam_n${n} --expect steps=5,5
+              --expect diag.ppe_iterations.max=1,15 -- -options_file ${OPTS}/scenes/dam_break.opts
+              -options_file ${OPTS}/methods/les.opts -les_nx 160 -les_ny 60 -ppe_pc_type mg -max_steps 5)
+endforeach()
+cli_error(ppe_mg_levels 1 "option -ppe_pc_mg_levels 5: the 200 x 20 pressure grid on 1 x 1 ranks halves at most 2 times"
+          ${LOCK} -ppe_pc_type mg -ppe_pc_mg_levels 5)
+# Options PETSc reads only when solving are accepted (SolverSetUp's silent solve of a zero system reads them
+# before the unused-option check); a misspelled solver option is still refused, with the closest name PETSc knows.
+foreach(m les sph)
+  set(o ${LOCK})
+  if(m STREQUAL "sph")
+    set(o ${SPH_LOCK})
+  endif()
+  dcflow_test(cli_ppe_solve_time_options_${m} cli ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 1
+              --exit 3 --out ${CMAKE_CURRENT_BINARY_DIR}/ppe_solve_time_${m} --expect steps=2,2 -- ${o}
+              -ppe_ksp_converged_reason -ppe_ksp_monitor_true_residual -ppe_ksp_view ::ascii_info_detail
+              -ppe_pc_hypre_boomeramg_print_statistics -max_steps 2)
+endforeach()
+dcflow_test(cli_ppe_converged_reason_failed_n2 "cli;mpi2" ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}"
+            -n 2 --exit 3 --out ${CMAKE_CURRENT_BINARY_DIR}/ppe_reason_failed --expect steps=2,2 -- ${LOCK}
+            -ppe_ksp_converged_reason ::failed -max_steps 2)
+dcflow_test(cli_mom_converged_reason cli ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 1 --exit 3
+            --out ${CMAKE_CURRENT_BINARY_DIR}/mom_reason --expect steps=2,2 -- ${LOCK} -les_viscous implicit
+            -mom_ksp_converged_reason -max_steps 2)
+cli_error(misspelled_solver_option_n2 2 "option -ppe_ksp_rtoll was not used.*did you mean -ppe_ksp_rtol\\?$"
+          ${LOCK} -ppe_ksp_rtoll 1e-6)
+cli_error(misspelled_mom_option 1 "option -mom_ksp_rtoll was not used.*did you mean -mom_ksp_rtol\\?$" ${LOCK}
+          -les_viscous implicit -mom_ksp_rtoll 1e-3)
+# The LES's BoomerAMG smoother default (Chebyshev) reaches the PC without being written into the user's database
+# (summary.json's options are the user's alone), and the user's relax type wins.
+set(CHEBY ${CMAKE_CURRENT_BINARY_DIR}/ppe_cheby)
+dcflow_test(cli_ppe_boomeramg_default cli sh -c "rm -rf ${CHEBY} ${CHEBY}_user
+${MPIRUN_STR} -n 1 ${DCFLOW} ${LOCK_STR} -max_steps 1 -ppe_ksp_view -output_dir ${CHEBY} > ${CHEBY}.log 2>&1
+test $? -eq 3 || exit 1
+grep -q 'Relax down  *Chebyshev' ${CHEBY}.log || exit 1
+grep -q relax_type ${CHEBY}/summary.json && exit 1
+${MPIRUN_STR} -n 1 ${DCFLOW} ${LOCK_STR} -max_steps 1 -ppe_ksp_view -output_dir ${CHEBY}_user \\
+  -ppe_pc_hypre_boomeramg_relax_type_all symmetric-SOR/Jacobi > ${CHEBY}_user.log 2>&1
+test $? -eq 3 || exit 1
+grep -q 'Relax down  *symmetric-SOR/Jacobi' ${CHEBY}_user.log")
+# The multigrid recipe runs (its options all used) under the VOF-LES.
+dcflow_test(cli_ppe_mg_recipe cli ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 1 --exit 3
+            --out ${CMAKE_CURRENT_BINARY_DIR}/ppe_mg_recipe --expect steps=3,3 --expect diag.ppe_iterations.max=1,15
+            -- ${LOCK} -options_file ${OPTS}/solvers/ppe_mg.opts -max_steps 3)
+# Multigrid nested in another preconditioner has no hierarchy (PCMG without one segfaults with 2 levels); a
+# user's nonzero initial guess for preonly is refused by name (PETSc's own message spans two lines).
+cli_error(ppe_nested_mg 1 "option -ppe_ksp_pc_type mg: multigrid inside another solver has no grid hierarchy"
+          ${LOCK} -ppe_pc_type ksp -ppe_ksp_pc_type mg -ppe_ksp_pc_mg_levels 2)
+cli_error(ppe_preonly_guess 1 "option -ppe_ksp_initial_guess_nonzero: -ppe_ksp_type preonly applies" ${LOCK}
+          -ppe_ksp_type preonly -ppe_pc_type lu -ppe_ksp_initial_guess_nonzero)
