@@ -27,7 +27,7 @@ function(dcflow_test name labels)
 endfunction()
 
 # --- unit ---------------------------------------------------------------------------------------------------
-foreach(t plic scene hdf5 json sgs sph_kernel sph_halo sph_wall_function)
+foreach(t plic scene hdf5 json sgs sgs_germano sph_kernel sph_halo sph_wall_function)
   add_executable(test_${t} unit/test_${t}.cpp)
   target_link_libraries(test_${t} PRIVATE dcflow_core)
   target_include_directories(test_${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -61,6 +61,10 @@ endforeach()
 # (No ';' in the script: CMake would split the argument there.)
 dcflow_test(unit_sgs_n1 "unit;verification" ${MPIRUN} -n 1 $<TARGET_FILE:test_sgs>)
 dcflow_test(unit_sgs_n2 "unit;verification;mpi2" ${MPIRUN} -n 2 $<TARGET_FILE:test_sgs>)
+# The dynamic coefficient against an independent serial Germano-Lilly evaluation on an analytic field
+# (tests/unit/test_sgs_germano.cpp): nu_t cell by cell and the SGS dissipation sum nu_t |S|^2 to 1e-10 relative.
+dcflow_test(unit_sgs_germano_n1 "unit;verification" ${MPIRUN} -n 1 $<TARGET_FILE:test_sgs_germano>)
+dcflow_test(unit_sgs_germano_n2 "unit;verification;mpi2" ${MPIRUN} -n 2 $<TARGET_FILE:test_sgs_germano>)
 set(SGS_FP "$<TARGET_FILE:test_sgs> | grep fingerprint")
 dcflow_test(unit_sgs_ranks "unit;mpi2" sh -c "a=$(${MPIRUN_STR} -n 1 ${SGS_FP})
 b=$(${MPIRUN_STR} -n 2 ${SGS_FP})
