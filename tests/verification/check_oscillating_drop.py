@@ -11,7 +11,11 @@ reference is Lamb's n = 2 mode in 2D (Hydrodynamics, 1932, art. 275, the cylindr
 omega^2 = n (n^2 - 1) sigma / ((rho_in + rho_out) R^3), R the area-equivalent radius of the initial ellipse
 (from -dense_ellipse), sigma and the densities from the run's options. The measured period must lie within
 --period-tol (relative) of it, with at least --min-crossings crossings. Also printed: the amplitude of each
-half-swing and the damping rate it gives, against the viscous estimate 4 nu / R^2.
+half-swing and the damping rate it gives, against the viscous estimate 4 nu / R^2. With --rate-tol the rate
+must lie within that (relative) of 4 nu / R^2: the decay of the n = 2 mode of a free drop (void outside) by Lamb's
+dissipation method (Hydrodynamics, 1932, art. 355, for the sphere; in 2D the potential A r^n cos n theta
+dissipates 2 mu oint d|grad phi|^2/dr ds = 4 pi mu n^2 (n - 1) A^2 R^(2n-2) against a kinetic energy
+pi rho n A^2 R^(2n) / 2, so the amplitude decays at 2 n (n - 1) nu / R^2), valid while nu / (omega R^2) << 1.
 """
 import json, os, sys
 import numpy as np
@@ -22,6 +26,7 @@ from dctest import check_args, check_parser, fail, ok, run, snapshots  # noqa: E
 ap = check_parser(__doc__)
 ap.add_argument("--period-tol", type=float, required=True)
 ap.add_argument("--min-crossings", type=int, default=3)
+ap.add_argument("--rate-tol", type=float, default=None)
 a, opts = check_args(ap)
 
 run(a.dcflow, a.mpiexec, a.n, a.out, opts)
@@ -68,4 +73,10 @@ print(f"half-swing amplitudes {', '.join(f'{x:.4f}' for x in amps)}: damping {ra
 print(f"period {T:.5f} s against Lamb's {T_ref:.5f} s: {T / T_ref - 1:+.2%} (tolerance {a.period_tol:.0%})")
 if not abs(T / T_ref - 1) <= a.period_tol:
     fail(f"period {T:.5f} s is {T / T_ref - 1:+.2%} off Lamb's {T_ref:.5f} s")
-ok()
+if a.rate_tol is not None:
+    rate_ref = 2 * n * (n - 1) * nu / R ** 2
+    print(f"damping {rate:.4f} 1/s against 2 n (n - 1) nu / R^2 = {rate_ref:.4f}: {rate / rate_ref - 1:+.2%} "
+          f"(tolerance {a.rate_tol:.0%})")
+    if not abs(rate / rate_ref - 1) <= a.rate_tol:
+        fail(f"damping {rate:.4f} 1/s is {rate / rate_ref - 1:+.2%} off 2 n (n - 1) nu / R^2 = {rate_ref:.4f}")
+ok(1 if a.rate_tol is None else 2)

@@ -22,3 +22,14 @@ dcflow_test(verification_oscillating_drop_les "verification;mpi2" ${DCFLOW_PYTHO
             ${CMAKE_CURRENT_BINARY_DIR}/oscillating_drop_les -n 2 --period-tol 0.03 --
             -options_file ${OPTS}/scenes/oscillating_drop.opts -les_nx 64 -les_ny 64 -ambient_rho 0.001 -t_end 0.5
             -output_every 0.005)
+# The molecular viscosity's scale: the same drop's viscous decay, nu = 1e-2 in both fluids (nu / (omega R^2) = 0.009,
+# La = 4 000), VOF-LES 64 x 64, 2 ranks, to t = 1 s (8 half-swings): the amplitude's decay rate within 15 % of
+# 2 n (n - 1) nu / R^2 = 4 nu / R^2 = 1.0 1/s, the 2D form of Lamb's free-drop damping (Hydrodynamics 1932, art.
+# 355's dissipation method; the derivation in check_oscillating_drop.py). Measured 2026-12-23: 0.971 (-2.9 %); at
+# 128 x 128 0.914 (-8.6 %, of the order of the first correction sqrt(nu / (omega R^2)) = 9.5 %); with the cell
+# viscosity doubled (les_method.cpp, mu = 2 (f mu_d + (1 - f) mu_a)) 1.779 (+77.9 %). ~8 s.
+dcflow_test(verification_oscillating_drop_damping_les "verification;mpi2" ${DCFLOW_PYTHON}
+            ${CMAKE_CURRENT_SOURCE_DIR}/verification/check_oscillating_drop.py ${DCFLOW} "${MPIRUN_STR}"
+            ${CMAKE_CURRENT_BINARY_DIR}/oscillating_drop_damping_les -n 2 --period-tol 0.03 --rate-tol 0.15 --
+            -options_file ${OPTS}/scenes/oscillating_drop.opts -les_nx 64 -les_ny 64 -ambient_rho 0.001
+            -dense_nu 1e-2 -ambient_nu 1e-2 -t_end 1 -output_every 0.005)
