@@ -61,8 +61,11 @@ endforeach()
 # (No ';' in the script: CMake would split the argument there.)
 dcflow_test(unit_sgs_n1 "unit;verification" ${MPIRUN} -n 1 $<TARGET_FILE:test_sgs>)
 dcflow_test(unit_sgs_n2 "unit;verification;mpi2" ${MPIRUN} -n 2 $<TARGET_FILE:test_sgs>)
-# The dynamic coefficient against an independent serial Germano-Lilly evaluation on an analytic field
-# (tests/unit/test_sgs_germano.cpp): nu_t cell by cell and the SGS dissipation sum nu_t |S|^2 to 1e-10 relative.
+# The dynamic coefficient against an independent serial Germano-Lilly evaluation on analytic fields
+# (tests/unit/test_sgs_germano.cpp): nu_t cell by cell (interior cells; and every cell of a box with slip walls),
+# the SGS dissipation sum nu_t |S|^2 and CoefMean (sgs_coef_mean) to 1e-10 relative. Measured 2026-12-23: 6.7e-14
+# at worst; with the coefficient's 0.5 changed to 1.5 in sgs.cpp, nu_t off by 2.0 (relative), the dissipation
+# and CoefMean by x 3.00. < 1 s.
 dcflow_test(unit_sgs_germano_n1 "unit;verification" ${MPIRUN} -n 1 $<TARGET_FILE:test_sgs_germano>)
 dcflow_test(unit_sgs_germano_n2 "unit;verification;mpi2" ${MPIRUN} -n 2 $<TARGET_FILE:test_sgs_germano>)
 set(SGS_FP "$<TARGET_FILE:test_sgs> | grep fingerprint")
