@@ -6,10 +6,10 @@
 Runs one step (-max_steps 1) of scenes/taylor_green.opts (u = U0 sin(pi x) cos(pi y), v = -U0 cos(pi x) sin(pi y),
 unit box, slip walls) and fits p = c + A (cos 2 pi x + cos 2 pi y) over the fluid particles at least --margin
 from the walls. The exact pressure of the vortex is that with A = rho U0^2 / 4 (Taylor & Green 1937, the 2D
-vortex: p = rho U0^2/4 (cos 2kx + cos 2ky), k = pi). From a solenoidal start the whole of it comes
-from the PPE's source (rho0 - rho~)/(rho0 dt^2) = -div u~ / dt: the particles moved to x~ = x + dt u make the
-discrete divergence -dt du_i/dx_j du_j/dx_i, whose Poisson solution is the vortex's pressure. A is linear in
-the source, so a source scaled by s scales A by s. The ratio A / (rho U0^2/4) must lie in --band; the fit's rms
+vortex: p = rho U0^2/4 (cos 2kx + cos 2ky), k = pi). From a solenoidal start the interior pressure comes from
+the PPE's source (rho0 - rho~)/(rho0 dt^2) = -div u~ / dt: the particles moved to x~ = x + dt u make the
+discrete divergence -dt du_i/dx_j du_j/dx_i, whose Poisson solution is the vortex's pressure (the walls'
+Neumann condition adds a little: a source scaled by 0.9 scaled A by 0.904). The ratio A / (rho U0^2/4) must lie in --band; the fit's rms
 residual relative to A is printed (and must stay below --resid: the field is the vortex's pattern).
 """
 import os, sys

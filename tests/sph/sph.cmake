@@ -60,11 +60,13 @@ dcflow_test(verification_sph_ppe_moving "verification;mpi2" sh -c "${MPIRUN_STR}
 dcflow_test(cli_sph_contrast_restart cli ${DCTEST} error --match "-sph_density_contrast is 7 there, 1 in this run" --out ${CMAKE_CURRENT_BINARY_DIR}/cli_sph_contrast_restart -- sh -c "${MPIRUN_STR} -n 1 ${DCFLOW} ${SPH_LOCK_STR} -sph_dx 0.02 -sph_density_contrast 7 -t_end 0.1 -output_dir cli_contrast_prep -output_overwrite > /dev/null && ${MPIRUN_STR} -n 1 ${DCFLOW} ${SPH_LOCK_STR} -sph_dx 0.02 -max_steps 2 -restart cli_contrast_prep/checkpoint.h5 -output_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_sph_contrast_restart")
 # The PPE source's scale (eq. 6): the first-step pressure of the Taylor-Green vortex (scenes/taylor_green.opts, dx =
 # 2 cm, 2 ranks) fitted to c + A (cos 2 pi x + cos 2 pi y) over the fluid 0.2 m or more from the walls, against
-# Taylor & Green's (1937) A = rho U0^2 / 4 = 250 Pa, within 3 %. From a solenoidal start the pressure comes from the
-# source alone, linearly (a hydrostatic tank's does not: the dummy walls' outer layers or the Neumann walls carry it,
-# and its first-step bed pressure moved by 0.3 % and 0.001 % under a source x 0.9). Measured 2026-12-23 with
-# Neumann walls, the corrected gradient and Laplacian (methods/sph_free_surface.opts), Wendland kernel, h = 1.6 dx:
-# 0.9950 (0.9953 at dx = 1 cm; cubic, h = 1.3 dx: 1.030); with the source x 0.9 in sph_method.cpp: 0.8995.
+# Taylor & Green's (1937) A = rho U0^2 / 4 = 250 Pa, within 3 %. From a solenoidal start the interior pressure comes
+# from the source, linearly (a source x 0.9 scaled A by 0.904; the rest is the walls' Neumann condition). A
+# hydrostatic tank's does not: the dummy walls' outer layers or the Neumann walls carry it, and its first-step bed
+# pressure moved by 0.33 % (dummy walls) and 6e-6 relative (Neumann walls) under a source x 0.9. Measured
+# 2026-12-23 with Neumann walls, the corrected gradient and Laplacian (methods/sph_free_surface.opts), Wendland
+# kernel, h = 1.6 dx: 0.9950 (0.9953 at dx = 1 cm; cubic, h = 1.3 dx: 1.030); with the source x 0.9 in
+# sph_method.cpp: 0.8995. ~2 s.
 dcflow_test(verification_sph_tg_pressure "verification;mpi2" ${DCFLOW_PYTHON}
             ${CMAKE_CURRENT_SOURCE_DIR}/sph/check_tg_pressure.py ${DCFLOW} "${MPIRUN_STR}"
             ${CMAKE_CURRENT_BINARY_DIR}/sph_tg_pressure -n 2 --band 0.97,1.03 --margin 0.2 -- -options_file
