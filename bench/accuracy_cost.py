@@ -110,7 +110,7 @@ def run(name, opts):
             return None, None
     if os.path.isdir(out):
         shutil.rmtree(out)
-    p = subprocess.run(mpiexec + ["-n", str(a.ranks), dcflow] + opts + ["-output_dir", out], capture_output=True,
+    p = subprocess.run(mpiexec + ["-n", str(a.ranks), dcflow] + opts + ["-output_dir", out, "-output_overwrite"], capture_output=True,
                        text=True, env=env)
     if p.returncode:  # a run that stopped (a diverged solve, a NaN) is a result too: listed, not plotted
         msg = [l for l in p.stderr.splitlines() if l.startswith("dcflow: error:")] or [p.stderr[-300:]]

@@ -223,7 +223,7 @@ def run_or_reuse(name, opts, out_root, ranks, reuse, extra, who="bench"):
     if reuse and os.path.isfile(summ) and json.load(open(summ)).get("exit_status") == 0:
         print(f"{who}: reusing {out}", flush=True)
         return out
-    cmd = MPIEXEC + ["-n", str(ranks), DCFLOW] + opts + extra + ["-output_dir", out]
+    cmd = MPIEXEC + ["-n", str(ranks), DCFLOW] + opts + extra + ["-output_dir", out, "-output_overwrite"]
     print(f"{who}:", " ".join(cmd), flush=True)
     p = subprocess.run(cmd, capture_output=True, text=True, env=ENV)
     if p.returncode != 0:

@@ -45,7 +45,7 @@ def command(nx, ny, out, log):
     """The dcflow command line (without its launcher) of grid nx x ny into folder out, log its -log_view csv."""
     return [dcflow, "-options_file", f"{root}/petsc_options/scenes/{a.scene}.opts", "-options_file",
             f"{root}/petsc_options/methods/{a.method}.opts", "-les_nx", str(nx), "-les_ny", str(ny), "-max_steps",
-            str(a.steps), "-output_dir", out, "-log_view", f":{log}:ascii_csv"] + extra
+            str(a.steps), "-output_dir", out, "-output_overwrite", "-log_view", f":{log}:ascii_csv"] + extra
 
 
 def run_one(grid, nx, ny, n, rep):

@@ -32,7 +32,7 @@ for scene in a.scenes.split(","):
         cmd = mpiexec + ["-n", str(a.ranks), DCFLOW, "-options_file",
                          f"{root}/petsc_options/scenes/{scene}.opts", "-options_file",
                          f"{root}/petsc_options/methods/les.opts", "-les_nx", str(nx), "-les_ny", str(ny),
-                         "-t_end", str(a.t_end), "-output_dir", out] + extra
+                         "-t_end", str(a.t_end), "-output_dir", out, "-output_overwrite"] + extra
         print("bench:", " ".join(cmd), flush=True)
         p = subprocess.run(cmd, capture_output=True, text=True, env=env)
         if p.returncode:

@@ -81,7 +81,7 @@ def summary(d):
 
 def launch(opts, out):
     """Runs dcflow in the foreground; SIGINT / SIGTERM to this script reach the ranks, which checkpoint and exit."""
-    cmd = MPIEXEC + ["-n", str(a.ranks), DCFLOW] + opts + ["-output_dir", out]
+    cmd = MPIEXEC + ["-n", str(a.ranks), DCFLOW] + opts + ["-output_dir", out, "-output_overwrite"]
     print("bench:", " ".join(cmd), flush=True)
     p = subprocess.Popen(cmd, env=ENV, stdout=open(os.path.join(work, os.path.basename(out) + ".log"), "w"),
                          stderr=subprocess.STDOUT, start_new_session=True)

@@ -223,7 +223,7 @@ def main():
         out = os.path.join(root, case + "_dcflow")
         cmd = MPIEXEC + ["-n", str(a.ranks), DCFLOW, "-options_file", f"{OPTS}/scenes/{sc['opts']}", "-options_file",
                          f"{OPTS}/methods/les.opts", "-les_nx", str(nx), "-les_ny", str(ny), "-t_end",
-                         str(sc["t_end"]), "-output_dir", out] + extra
+                         str(sc["t_end"]), "-output_dir", out, "-output_overwrite"] + extra
         print("openfoam: dcflow", " ".join(cmd), flush=True)
         w0 = time.time()
         p = subprocess.run(cmd, capture_output=True, text=True, env=ENV)

@@ -41,7 +41,7 @@ for rep in range(a.repeat):
                 cmd = MPIEXEC + ["-n", str(ranks), DCFLOW, "-options_file",
                                  f"{ROOT}/petsc_options/scenes/lock_exchange.opts", "-options_file",
                                  f"{ROOT}/petsc_options/methods/les.opts", "-les_nx", nx, "-les_ny", ny, "-max_steps",
-                                 str(a.steps), "-output_dir", out, "-log_view", f":{log}:ascii_csv"] + opts
+                                 str(a.steps), "-output_dir", out, "-output_overwrite", "-log_view", f":{log}:ascii_csv"] + opts
                 print("bench:", " ".join(cmd), flush=True)
                 p = subprocess.run(cmd, capture_output=True, text=True, env=ENV)
                 if p.returncode not in (0, 3):

@@ -42,7 +42,7 @@ machine = machine_line()
 freeze = os.path.join(work, "freeze")
 if os.path.isdir(work):
     shutil.rmtree(work)
-p = subprocess.run(mpiexec + ["-n", "2", dcflow] + base + ["-t_end", str(a.t_freeze), "-output_dir", freeze],
+p = subprocess.run(mpiexec + ["-n", "2", dcflow] + base + ["-t_end", str(a.t_freeze), "-output_dir", freeze, "-output_overwrite"],
                    capture_output=True, text=True, env=env)
 if p.returncode:
     sys.exit("sweep: freezing run failed: " + p.stderr[-500:])
@@ -68,7 +68,7 @@ for n in (int(r) for r in a.ranks.split(",")):
         solver = (["-sph_ppe", "explicit"] if ksp == "explicit" else
                   ["-ppe_ksp_type", ksp, "-ppe_pc_type", pc, "-ppe_ksp_max_it", "20000"])
         cmd = mpiexec + ["-n", str(n), dcflow] + base + [
-            "-restart", os.path.join(out, "restart.h5"), "-max_steps", str(a.steps), "-output_dir", out,
+            "-restart", os.path.join(out, "restart.h5"), "-max_steps", str(a.steps), "-output_dir", out, "-output_overwrite",
             "-diagnostics_every", "1e-12", "-log_view", f":{log}:ascii_csv"] + per_step + solver + extra
         p = subprocess.run(cmd, capture_output=True, text=True, env=env)
         name = f"{ksp} + {pc}" + (" (" + " ".join(x for x in extra if not x.startswith("-")) + ")" if extra else "")

@@ -45,7 +45,7 @@ def command(dx, ppe, out, log):
     -log_view csv."""
     return [DCFLOW, "-options_file", f"{root}/petsc_options/scenes/{a.scene}.opts", "-options_file",
             f"{root}/petsc_options/methods/sph.opts", "-sph_dx", dx, "-max_steps", str(a.steps),
-            "-diagnostics_every", "1e-12", "-output_dir", out, "-log_view", f":{log}:ascii_csv"] + PPE[ppe] + extra
+            "-diagnostics_every", "1e-12", "-output_dir", out, "-output_overwrite", "-log_view", f":{log}:ascii_csv"] + PPE[ppe] + extra
 
 
 def run_one(dx, ppe, n, rep):

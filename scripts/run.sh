@@ -9,6 +9,6 @@ out=out/lock_exchange-les
 mpiexec -q --oversubscribe -n 2 build/dcflow \
   -options_file petsc_options/scenes/lock_exchange.opts \
   -options_file petsc_options/methods/les.opts \
-  -output_every 1 -output_dir "$out" "$@"
+  -output_every 1 -output_dir "$out" -output_overwrite "$@"
 /usr/bin/python3 scripts/plot.py "$out" --froude 0.5 --froude 0.45
 echo "run: results in $out (summary.json, diagnostics.csv, snapshots.xmf for ParaView, *.png)"
