@@ -23,13 +23,15 @@ from dctest import check_args, check_parser, fail, ok, read_diag  # noqa: E402
 ap = check_parser(__doc__)
 ap.add_argument("what", choices=["folder", "checkpoint", "diskfull"])
 a, opts = check_args(ap)
-ENV = dict(os.environ, OMPI_MCA_odls_base_sigkill_timeout="10")
+# The run stopped by SIGTERM gets the grace time the README tells users to set; no other run does (mpiexec waits
+# twice that long after a rank that exits with an error).
+ENV_TERM = dict(os.environ, OMPI_MCA_odls_base_sigkill_timeout="10")
 
 
 def dcflow(out, extra, n=None, timeout=300):
     cmd = shlex.split(a.mpiexec) + ["-n", str(n or a.n), a.dcflow] + opts + extra + (["-output_dir", out] if out else [])
     print("run:", " ".join(cmd), flush=True)
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=ENV)
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
 
 
 def expect(p, code, regex, label):
@@ -50,7 +52,7 @@ def folder():
     d = fresh(a.out + "-folder")
     # A run in progress holds the folder.
     cmd = shlex.split(a.mpiexec) + ["-n", str(a.n), a.dcflow] + opts + ["-t_end", "1e6", "-output_dir", d]
-    first = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=ENV)
+    first = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=ENV_TERM)
     t0 = time.time()
     while time.time() - t0 < 120 and first.poll() is None and not os.path.exists(os.path.join(d, "diagnostics.csv")):
         time.sleep(0.05)

@@ -434,11 +434,11 @@ dcflow_test(validation_dam_break_sph_air "validation;mpi2" ${DCFLOW_PYTHON}
 set(SPH_AIR -options_file ${OPTS}/scenes/internal_seiche.opts -options_file ${OPTS}/methods/sph.opts -sph_dx 0.02
     -dense_rho 1000 -ambient_rho 1 -t_end 3e-4)
 dcflow_test(cli_sph_large_ratio_warning cli ${MPIRUN} -n 1 ${DCFLOW} ${SPH_AIR}
-            -output_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_sph_large_ratio_warning)
+            -output_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_sph_large_ratio_warning -output_overwrite)
 set_tests_properties(cli_sph_large_ratio_warning PROPERTIES PASS_REGULAR_EXPRESSION
                      "warning: density ratio 1000 under gravity with -sph_buoyancy stratified -sph_shift 2:")
 dcflow_test(cli_sph_large_ratio_quiet cli ${MPIRUN} -n 1 ${DCFLOW} ${SPH_AIR} -options_file
-            ${OPTS}/methods/sph_large_ratio.opts -output_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_sph_large_ratio_quiet)
+            ${OPTS}/methods/sph_large_ratio.opts -output_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_sph_large_ratio_quiet -output_overwrite)
 set_tests_properties(cli_sph_large_ratio_quiet PROPERTIES FAIL_REGULAR_EXPRESSION "warning: density ratio")
 cli_error(sph_pair_density_unknown 1 "Unknown option harmonic for -sph_pair_density" ${SPH_LOCK} -sph_pair_density harmonic)
 # The oscillating drop (scenes/oscillating_drop.opts, R = 0.2, sigma = 1) at Basilisk's density ratio 1000 (outside
