@@ -28,7 +28,8 @@ PetscErrorCode SceneFromOptions(Scene *s) {
                                 "-dense_nu",        "-ambient_rho", "-ambient_nu",   "-surface_tension_sigma",
                                 "-diffusion_kappa", "-t_end",       "-length_scale", "-gravity_x"};
   char name[256] = "custom", effects[1024] = "";
-  PetscReal region[64], circle[63], ellipse[64];
+  PetscReal region[64] = {0}, circle[63] = {0},
+            ellipse[64] = {0}; // zeros: -help prints the first as the default
   PetscInt nregion = 64, ncircle = 63, nellipse = 64;
   PetscBool set_circle = PETSC_FALSE, set_ellipse = PETSC_FALSE;
   PetscBool set_lx = PETSC_FALSE, set_ly = PETSC_FALSE, set_tend = PETSC_FALSE, set_region = PETSC_FALSE,
@@ -51,7 +52,7 @@ PetscErrorCode SceneFromOptions(Scene *s) {
   PetscCall(PetscOptionsReal("-domain_lx", "Domain length [m] (x from 0 to lx)", "", s->lx, &s->lx, &set_lx));
   PetscCall(PetscOptionsReal("-domain_ly", "Domain height [m] (y from 0 to ly)", "", s->ly, &s->ly, &set_ly));
   for (int k = 0; k < 4; ++k) {
-    char opt[32], help[128];
+    char opt[32], help[256];
     PetscCall(PetscSNPrintf(opt, sizeof opt, "-bc_%s", side_names[k]));
     PetscCall(PetscSNPrintf(help, sizeof help,
                             "Boundary on the %s side: wall (no-slip), slip (free-slip/symmetry), outflow "
