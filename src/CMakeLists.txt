@@ -15,6 +15,7 @@ add_library(dcflow_core STATIC
   common/options.cpp
   common/checkpoint.cpp
   common/finite.cpp
+  common/columns.cpp
   common/scene.cpp
   common/effects.cpp
   common/log.cpp

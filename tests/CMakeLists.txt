@@ -443,3 +443,6 @@ cli_error(ppe_nested_mg 1 "option -ppe_ksp_pc_type mg: multigrid inside another 
           ${LOCK} -ppe_pc_type ksp -ppe_ksp_pc_type mg -ppe_ksp_pc_mg_levels 2)
 cli_error(ppe_preonly_guess 1 "option -ppe_ksp_initial_guess_nonzero: -ppe_ksp_type preonly applies" ${LOCK}
           -ppe_ksp_type preonly -ppe_pc_type lu -ppe_ksp_initial_guess_nonzero)
+# The README's diagnostics.csv column dictionary is the code's (scripts/columns.py regenerates it).
+dcflow_test(cli_readme_columns cli ${DCFLOW_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/columns.py --dcflow ${DCFLOW}
+            --check)

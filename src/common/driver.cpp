@@ -1,4 +1,5 @@
 #include "common/driver.hpp"
+#include "common/columns.hpp"
 #include "common/log.hpp"
 #include "common/method.hpp"
 #include "common/options.hpp"
@@ -203,11 +204,12 @@ PetscErrorCode Run::Help() {
     auto meth = m.create();
     PetscCall(meth->SetFromOptions());
   }
-  PetscCall(PetscPrintf(comm_,
-                        "\nLinear solvers take the prefixes ppe_ (pressure Poisson) and mom_ (implicit "
-                        "momentum): -ppe_ksp_type, -ppe_pc_type, -ppe_ksp_monitor, -ppe_ksp_view ...\n"
-                        "Recipes: petsc_options/solvers/. Scenes: petsc_options/scenes/. Methods: "
-                        "petsc_options/methods/.\n"));
+  PetscCall(PetscPrintf(
+      comm_, "\nLinear solvers take the prefixes ppe_ (pressure Poisson) and mom_ (implicit "
+             "momentum): -ppe_ksp_type, -ppe_pc_type, -ppe_ksp_monitor, -ppe_ksp_view ...\n"
+             "Recipes: petsc_options/solvers/. Scenes: petsc_options/scenes/. Methods: "
+             "petsc_options/methods/.\n"
+             "-diagnostics_columns prints the columns of diagnostics.csv (name, unit, meaning).\n"));
   PetscCall(SolverHelpTypes(comm_));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -217,7 +219,11 @@ PetscErrorCode Run::OpenCsv(bool restarted) {
   if (rank_) PetscFunctionReturn(PETSC_SUCCESS);
   std::string header =
       "step,t,t_over_t0,dt,front_x,mass_dense,kinetic_energy,ppe_iterations,wall_s,cfl,nose_x";
-  for (const auto &e : diag_.extra) header += "," + e.first;
+  for (const auto &e : diag_.extra) {
+    PetscCheck(FindColumn(e.first), PETSC_COMM_SELF, PETSC_ERR_PLIB,
+               "diagnostics column %s is not in the table of common/columns.cpp", e.first.c_str());
+    header += "," + e.first;
+  }
   std::vector<std::string> keep;
   if (restarted) {
     std::ifstream in(Path("diagnostics.csv"));
@@ -416,6 +422,13 @@ PetscErrorCode Run::Summary(int status, const std::string &message, bool *ok) {
   units.Str("scales.H", "m").Str("scales.gprime", "m/s^2").Str("scales.t0", "s");
   units.Str("scales.column_width", "m").Str("scales.T_scale", "1/s").Str("domain", "m");
   j.Obj("units", units);
+  Json cols; // the unit of each diagnostics.csv column of this run
+  for (const char *c : {"step", "t", "t_over_t0", "dt", "front_x", "mass_dense", "kinetic_energy",
+                        "ppe_iterations", "wall_s", "cfl", "nose_x"})
+    cols.Str(c, FindColumn(c)->unit);
+  for (const auto &e : diag_.extra)
+    if (const Column *c = FindColumn(e.first)) cols.Str(e.first, c->unit);
+  j.Obj("diagnostics_units", cols);
   std::string text = j.Text() + "\n";
   // At the start the summary reserves room on the disk (blanks after the text), so that the last one can be
   // written in its place when the disk has filled.
@@ -658,6 +671,12 @@ PetscErrorCode Run::Main(int *exit_code) {
   PetscCall(LogEvent("Checkpoint", &ev_ckpt_));
   PetscCall(PetscMemorySetGetMaximumUsage());
   PetscCall(PetscOptionsHasHelp(NULL, &help));
+  PetscBool columns;
+  PetscCall(PetscOptionsHasName(NULL, NULL, "-diagnostics_columns", &columns));
+  if (columns) { // the column dictionary (README), without a run
+    PetscCall(PetscPrintf(comm_, "%s", ColumnsMarkdown().c_str()));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
   PetscCall(RunOptionsRead(&opt_));
   if (help) {
     PetscCall(Help());
