@@ -11,9 +11,11 @@ exactly one 'dcflow: error:' line (refused as bad input), or 2 with exactly one 
 driver that says the pressure solve diverged (ran and did not converge: numerics, not input). Never a signal, an
 MPI_Abort (exit 2 with a PETSc trace or a "(... at file:line, rank N)" line) or a hang (a timeout per run).
 """
-import argparse, os, re, shlex, shutil, subprocess, sys, time
+import os, re, shlex, shutil, subprocess, sys, time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+from dctest import check_parser  # noqa: E402  (the arguments every check script starts with)
 OPTS = os.path.join(os.path.dirname(HERE), "petsc_options")
 CASES = {
     "les": ["-options_file", f"{OPTS}/scenes/lock_exchange.opts", "-options_file", f"{OPTS}/methods/les_coarse.opts",
@@ -50,11 +52,7 @@ def verdict(code, stderr):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("dcflow")
-    ap.add_argument("mpiexec")
-    ap.add_argument("out")
-    ap.add_argument("-n", type=int, default=1)
+    ap = check_parser(__doc__)
     ap.add_argument("--timeout", type=float, default=60)
     ap.add_argument("--only", choices=sorted(CASES))
     a = ap.parse_args()

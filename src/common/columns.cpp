@@ -10,7 +10,8 @@ const std::vector<Column> &DiagnosticsColumns() {
       {"t_over_t0", "1", "t / t0, t0 = sqrt(H / g') (0 where the scene has no g')"},
       {"dt", "s", "the step just taken"},
       {"front_x", "m",
-       "front: the largest x where the bottom cell row's dense fraction is above 1/2 (ISPH: the dense particles "
+       "front: the largest x where the bottom cell row's dense fraction is above 1/2 (ISPH: the dense "
+       "particles "
        "within a spacing of the floor)"},
       {"mass_dense", "kg/m", "mass of the dense fluid, per metre of depth"},
       {"kinetic_energy", "J/m", "kinetic energy of both fluids, per metre of depth"},

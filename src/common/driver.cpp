@@ -210,7 +210,13 @@ PetscErrorCode Run::Help() {
              "Recipes: petsc_options/solvers/. Scenes: petsc_options/scenes/. Methods: "
              "petsc_options/methods/.\n"
              "-diagnostics_columns prints the columns of diagnostics.csv (name, unit, meaning).\n"));
-  PetscCall(SolverHelpTypes(comm_));
+  // The solvers themselves, with their prefixes and current values (the LES sets BoomerAMG's smoother to
+  // Chebyshev unless -ppe_pc_hypre_boomeramg_relax_type_* says otherwise).
+  for (bool ppe : {true, false}) {
+    KSP ksp;
+    PetscCall(ppe ? PpeKspCreate(comm_, &ksp) : MomKspCreate(comm_, &ksp));
+    PetscCall(KSPDestroy(&ksp));
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -276,19 +276,6 @@ PetscErrorCode OptionsAll(std::vector<std::pair<std::string, std::string>> *pair
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode SolverHelpTypes(MPI_Comm comm) {
-  PetscFunctionBeginUser;
-  PetscCall(KSPInitializePackage());
-  PetscCall(PCInitializePackage());
-  for (const char *prefix : {"ppe_", "mom_"}) {
-    PetscCall(PetscFunctionListPrintTypes(comm, stdout, prefix, "-ksp_type", "Krylov method", "KSPSetType",
-                                          KSPList, KSPCG, NULL));
-    PetscCall(PetscFunctionListPrintTypes(comm, stdout, prefix, "-pc_type", "Preconditioner", "PCSetType",
-                                          PCList, PCNONE, NULL));
-  }
-  PetscFunctionReturn(PETSC_SUCCESS);
-}
-
 namespace {
 
 // The first error PETSc raises while the handler is pushed; the error still propagates (as a return code).
@@ -418,6 +405,20 @@ PetscErrorCode SolverSetUp(KSP ksp, bool grid) {
   for (char *c = msg; *c; ++c)
     if (*c == '\n') *c = ' ';
   DcCheckInput(false, "%s: PETSc cannot set this solver up: %s", what.c_str(), msg[0] ? msg : "(no message)");
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode MomKspCreate(MPI_Comm comm, KSP *ksp) {
+  PC pc;
+  PetscFunctionBeginUser;
+  PetscCall(KSPCreate(comm, ksp));
+  PetscCall(KSPSetOptionsPrefix(*ksp, "mom_"));
+  PetscCall(KSPSetType(*ksp, KSPBCGS));
+  PetscCall(KSPGetPC(*ksp, &pc));
+  PetscCall(PCSetType(pc, PCBJACOBI));
+  PetscCall(KSPSetTolerances(*ksp, 1e-8, 1e-50, PETSC_DEFAULT, 1000));
+  PetscCall(KSPSetInitialGuessNonzero(*ksp, PETSC_TRUE));
+  PetscCall(KSPSetFromOptions(*ksp));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -22,10 +22,6 @@ PetscErrorCode OptionRequireNonNegative(const char *name, PetscReal v);
 // Checks -<prefix>ksp_type and -<prefix>pc_type against PETSc's registered types, naming the option.
 PetscErrorCode SolverCheckTypes(const char *prefix);
 
-// Prints the Krylov methods and preconditioners this PETSc registers, as -ppe_ksp_type / -ppe_pc_type lists
-// (for -help).
-PetscErrorCode SolverHelpTypes(MPI_Comm comm);
-
 // Sets ksp up on the operators it holds (KSPSetUp, KSPSetUpOnBlocks, and one preconditioner application,
 // which some PETSc types need before they fail) with PETSc's errors caught on every rank: a solver the
 // options make impossible becomes one input-error line naming the -<prefix>ksp_type / -<prefix>pc_type in
@@ -42,6 +38,9 @@ PetscErrorCode SolverSetUp(KSP ksp, bool grid);
 // prefers to hypre's, applied to the PC before the user's options (which win) and not written into the
 // user's database; skipped when the user picks another -ppe_pc_hypre_type.
 PetscErrorCode PpeKspCreate(MPI_Comm comm, KSP *ksp, const char *boomeramg_defaults = nullptr);
+// The implicit momentum solver of the LES: a KSP with prefix mom_ and the project's defaults (BiCGStab with
+// block Jacobi, rtol 1e-8, the last velocity as initial guess), then the user's options.
+PetscErrorCode MomKspCreate(MPI_Comm comm, KSP *ksp);
 // After KSPSetFromOptions: drops a default of the project's that the Krylov method in force cannot take,
 // unless the user set it: a norm it cannot measure (the true residual, set for CG: MINRES has the
 // preconditioned norm only, PREONLY none), a nonzero initial guess (PREONLY refuses one).

@@ -7,7 +7,6 @@
 namespace dcflow {
 
 PetscErrorCode ImplicitViscous::SetUp(const LesGrid &g, bool harmonic) {
-  PC pc;
   PetscFunctionBeginUser;
   harmonic_ = harmonic;
   PetscCall(SolverCheckTypes("mom_"));
@@ -15,14 +14,7 @@ PetscErrorCode ImplicitViscous::SetUp(const LesGrid &g, bool harmonic) {
   PetscCall(DMCreateMatrix(g.dap, &A_));
   PetscCall(DMCreateGlobalVector(g.dap, &b_));
   PetscCall(VecDuplicate(b_, &x_));
-  PetscCall(KSPCreate(PETSC_COMM_WORLD, &ksp_));
-  PetscCall(KSPSetOptionsPrefix(ksp_, "mom_"));
-  PetscCall(KSPSetType(ksp_, KSPBCGS));
-  PetscCall(KSPGetPC(ksp_, &pc));
-  PetscCall(PCSetType(pc, PCBJACOBI));
-  PetscCall(KSPSetTolerances(ksp_, 1e-8, 1e-50, PETSC_DEFAULT, 1000));
-  PetscCall(KSPSetInitialGuessNonzero(ksp_, PETSC_TRUE));
-  PetscCall(KSPSetFromOptions(ksp_));
+  PetscCall(MomKspCreate(PETSC_COMM_WORLD, &ksp_));
   PetscCall(SolverFitDefaults(ksp_));
   // Set the solver up once on the identity, so that options read only at set-up (sub-solvers, -pc_hypre_*)
   // are read now, before the driver checks for unused options.
