@@ -350,11 +350,14 @@ cli_error(insane_length 1 "option -domain_lx: 1e\\+10 lies outside the sane rang
 cli_error(insane_density 2 "option -dense_rho: 1e\\+300 lies outside the sane range" ${LOCK} -dense_rho 1e300)
 cli_error(insane_viscosity 1 "option -dense_nu: 1e\\+300 lies outside the sane range" ${LOCK} -dense_nu 1e300)
 cli_error(no_density_difference 1 "a density difference below 1e-7" ${LOCK} -ambient_rho 1011.99999999)
-# Memory: refused before anything is allocated (~300 GB here; the 2 MB limit on an ordinary run; the ISPH too).
+# Memory: refused before anything is allocated (~320 GB against the node's memory, or a -memory_limit of 64 GB
+# where a node has more; the 2 MB limit on an ordinary run; the ISPH's 128 GB too).
 cli_error(memory_grid 2 "the run needs about 3.. GB of memory on a node" ${LOCK} -les_nx 20000 -les_ny 20000)
+cli_error(memory_grid_limit 1 "the run needs about 3.. GB .* more than the 64 GB of -memory_limit" ${LOCK}
+          -les_nx 20000 -les_ny 20000 -memory_limit 64)
 cli_error(memory_limit 1 "more than the 0.002 GB of -memory_limit" ${LOCK} -memory_limit 0.002)
-cli_error(memory_particles 1 "the run needs about .* GB of memory" -options_file ${OPTS}/scenes/lock_exchange.opts
-          -options_file ${OPTS}/methods/sph.opts -sph_dx 1e-4)
+cli_error(memory_particles 1 "the run needs about 128 GB of memory" -options_file ${OPTS}/scenes/lock_exchange.opts
+          -options_file ${OPTS}/methods/sph.opts -sph_dx 1e-4 -memory_limit 64)
 
 # --- solvers (issue 32): every -ppe_ksp_type / -ppe_pc_type runs or is refused in one line ----------------------
 set(SPH_LOCK -options_file ${OPTS}/scenes/lock_exchange.opts -options_file ${OPTS}/methods/sph.opts -sph_dx 0.02)
