@@ -151,7 +151,8 @@ private:
   RunOptions opt_;
   Scene scene_;
   std::unique_ptr<Method> method_;
-  Definition def_; // the run's definition, recorded in its checkpoints (checkpoint.hpp)
+  Definition def_;      // the run's definition, recorded in its checkpoints (checkpoint.hpp)
+  Footprint footprint_; // the method's size estimate (CheckFootprint): memory, and each file's first guess
   FolderLock lock_;
   LogStages stages_{};
   MPI_Comm comm_ = PETSC_COMM_WORLD;
@@ -330,15 +331,9 @@ PetscErrorCode Run::CheckpointWrite(const char *name) {
 
 PetscErrorCode Run::RestartFrom() {
   PetscViewer h5;
-  char *mname = nullptr;
   PetscFunctionBeginUser;
   PetscCall(CheckpointValidate(comm_, opt_.restart, def_));
-  PetscCall(OpenHdf5(comm_, opt_.restart, FILE_MODE_READ, &h5));
-  PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "method", PETSC_STRING, NULL, &mname));
-  std::string m(mname);
-  PetscCall(PetscFree(mname));
-  DcCheckInput(m == method_->Name(), "option -restart: %s was written by method '%s', this run is '%s'",
-               opt_.restart.c_str(), m.c_str(), method_->Name());
+  PetscCall(OpenHdf5(comm_, opt_.restart, FILE_MODE_READ, &h5)); // its -method: in the definition above
   PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "time", PETSC_REAL, NULL, &t_));
   PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "step", PETSC_INT, NULL, &step_));
   PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "dt", PETSC_REAL, NULL, &dt_));
@@ -549,7 +544,7 @@ PetscErrorCode Run::Write(Out what, bool *ok) {
   int room = 1;
   double need = 0, free = 0;
   if (what != Out::Row && !rank_) {
-    need = 1.05 * (file_bytes_[kind] > 0 ? file_bytes_[kind] : method_->Estimate(scene_).snapshot) + 65536;
+    need = 1.05 * (file_bytes_[kind] > 0 ? file_bytes_[kind] : footprint_.snapshot) + 65536;
     free = FreeDiskBytes(opt_.output_dir);
     room = free >= need;
   }
@@ -594,7 +589,8 @@ PetscErrorCode Run::CheckFootprint() {
   MPI_Comm node;
   PetscMPIInt on_node, most;
   PetscFunctionBeginUser;
-  const Footprint f = method_->Estimate(scene_);
+  footprint_ = method_->Estimate(scene_);
+  const Footprint &f = footprint_;
   PetscCallMPI(MPI_Comm_split_type(comm_, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node));
   PetscCallMPI(MPI_Comm_size(node, &on_node));
   PetscCallMPI(MPI_Comm_free(&node));
@@ -653,7 +649,7 @@ PetscErrorCode Run::PrepareFolder(bool in_place) {
   PetscCall(Summary(-1, "running", &ok));
   PetscCheck(ok, comm_, PETSC_ERR_FILE_WRITE, "cannot write %s", Path("summary.json").c_str());
   // Snapshots (and the checkpoint) the run will write, against the folder's free space: a warning only.
-  const Footprint f = method_->Estimate(scene_);
+  const Footprint &f = footprint_;
   const double n = opt_.output_every > 0 ? scene_.t_end / opt_.output_every + 2 : 2;
   const double need = f.snapshot * (n + 2), free = FreeDiskBytes(opt_.output_dir);
   if (free > 0 && need > free)
