@@ -13,6 +13,7 @@
 #include "les/momentum.hpp"
 #include "les/projection.hpp"
 #include "les/sgs.hpp"
+#include <algorithm>
 #include <cmath>
 
 namespace dcflow {
@@ -43,7 +44,11 @@ public:
   void Describe(Json *j) const override;
   // Measured: ~730 B per cell resident at 1500 x 300 (the fields, their ghosts, the PPE matrix and
   // BoomerAMG's hierarchy); a snapshot holds 8 doubles per cell.
-  Footprint Estimate(const Scene &) const override { return {800.0 * nx_ * ny_, 64.0 * nx_ * ny_}; }
+  Footprint Estimate(const Scene &scene) const override {
+    PetscInt nx, ny;
+    Cells(scene, &nx, &ny);
+    return {800.0 * nx * ny, 64.0 * nx * ny};
+  }
   void Define(Definition *d) const override;
   std::vector<std::string> ConstructedEffects() const override {
     std::vector<std::string> v;
@@ -52,8 +57,17 @@ public:
   }
 
 private:
-  PetscInt nx_ = 200, ny_ = 20, convection_ = 1, time_ = 0, sgs_ = 0, viscous_ = 0, gradient_ = 0,
-           dt_gravity_ = 1, viscosity_mean_ = 0;
+  // The grid: -les_nx, -les_ny cells where given, else square cells of H / -les_resolution (H the scene's
+  // length scale), so that a method file fits any scene.
+  PetscInt nx_ = 0, ny_ = 0, resolution_ = 20;
+  PetscBool nx_set_ = PETSC_FALSE, ny_set_ = PETSC_FALSE;
+  void Cells(const Scene &scene, PetscInt *nx, PetscInt *ny) const {
+    const double d = scene.H / resolution_;
+    *nx = nx_set_ ? nx_ : std::max<PetscInt>(4, (PetscInt)std::lround(scene.lx / d));
+    *ny = ny_set_ ? ny_ : std::max<PetscInt>(4, (PetscInt)std::lround(scene.ly / d));
+  }
+  PetscInt convection_ = 1, time_ = 0, sgs_ = 0, viscous_ = 0, gradient_ = 0, dt_gravity_ = 1,
+           viscosity_mean_ = 0;
   PetscBool viscosity_mean_set_ = PETSC_FALSE, dt_gravity_set_ = PETSC_FALSE;
   PetscReal cfl_ = 0.3, cfl_max_ = 0.9, growth_ = 1.2;
   LesState s_;
@@ -100,11 +114,18 @@ PetscErrorCode LesMethod::SetFromOptions() {
   PetscFunctionBeginUser;
   PetscCall(OptionCheckInt("-les_nx"));
   PetscCall(OptionCheckInt("-les_ny"));
+  PetscCall(OptionCheckInt("-les_resolution"));
   for (const char *o : {"-les_cfl", "-les_cfl_max", "-les_dt_growth"}) PetscCall(OptionCheckReal(o));
   PetscOptionsBegin(PETSC_COMM_WORLD, NULL, "VOF-LES method (-method les; petsc_options/methods/les*.opts)",
                     "LES");
-  PetscCall(PetscOptionsInt("-les_nx", "Cells in x", "", nx_, &nx_, NULL));
-  PetscCall(PetscOptionsInt("-les_ny", "Cells in y", "", ny_, &ny_, NULL));
+  PetscCall(PetscOptionsInt("-les_resolution",
+                            "Cells across the scene's length scale H (-length_scale), square cells; "
+                            "-les_nx / -les_ny override it in their direction",
+                            "", resolution_, &resolution_, NULL));
+  PetscCall(
+      PetscOptionsInt("-les_nx", "Cells in x (default: from -les_resolution)", "", nx_, &nx_, &nx_set_));
+  PetscCall(
+      PetscOptionsInt("-les_ny", "Cells in y (default: from -les_resolution)", "", ny_, &ny_, &ny_set_));
   PetscCall(PetscOptionsReal("-les_cfl", "Courant number of the adaptive time step (sum over directions)", "",
                              cfl_, &cfl_, NULL));
   PetscCall(PetscOptionsReal("-les_cfl_max",
@@ -151,10 +172,9 @@ PetscErrorCode LesMethod::SetFromOptions() {
       "", viscosity_mean_names, 2, viscosity_mean_names[viscosity_mean_], &viscosity_mean_,
       &viscosity_mean_set_));
   PetscOptionsEnd();
-  DcCheckInput(nx_ >= 4 && ny_ >= 4, "options -les_nx %d, -les_ny %d: need at least 4 cells each way",
-               (int)nx_, (int)ny_);
-  DcCheckInput(nx_ * (double)ny_ <= 1e9, "options -les_nx %d, -les_ny %d: more than 1e9 cells", (int)nx_,
-               (int)ny_);
+  DcCheckInput(resolution_ >= 1, "option -les_resolution: %d must be >= 1", (int)resolution_);
+  DcCheckInput((!nx_set_ || nx_ >= 4) && (!ny_set_ || ny_ >= 4),
+               "options -les_nx %d, -les_ny %d: need at least 4 cells each way", (int)nx_, (int)ny_);
   PetscCall(OptionRequirePositive("-les_cfl", cfl_));
   DcCheckInput(cfl_ <= 0.5, "option -les_cfl: %.6g must be <= 0.5 (the VOF sweeps stay bounded below 1/2)",
                (double)cfl_);
@@ -198,6 +218,10 @@ PetscErrorCode LesMethod::SetUp(const Scene &scene) {
   DcCheckInput(viscous_ == 0 || scene.effects.Has("viscosity"),
                "option -les_viscous implicit: needs effect viscosity in -effects (-effects %s)",
                scene.effects.Joined().c_str());
+  Cells(scene, &nx_, &ny_);
+  DcCheckInput(nx_ * (double)ny_ <= 1e9,
+               "options -les_nx %d, -les_ny %d (-les_resolution %d): more than 1e9 cells", (int)nx_, (int)ny_,
+               (int)resolution_);
   PetscCall(s_.g.Create(scene, nx_, ny_));
   PetscCall(LogEvent("MomConvect", &ev_conv_));
   const DM da = s_.g.da;
