@@ -48,6 +48,14 @@ add_library(dcflow_core STATIC
   sph/gravity.cpp
   sph/viscosity.cpp
   sph/surface_tension.cpp
+  sph/register.cpp
+  sph/search.cpp
+  sph/continuity.cpp
+  sph/kernel_correction.cpp
+  sph/pressure.cpp
+  sph/correct.cpp
+  sph/shifting.cpp
+  sph/walls.cpp
 )
 target_include_directories(dcflow_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(dcflow_core dcflow_version_info)

@@ -14,7 +14,7 @@ static const char *const event_names[] = {
     // VOF-LES
     "VOFAdvect", "MomConvect", "MomSolve", "SGSModel", "Outflow",
     // ISPH
-    "NbrSearch", "Halo", "Migrate", "Continuity", "PressureGrad"};
+    "NbrSearch", "Halo", "Migrate", "Continuity", "KernelCorrection", "PPERows", "PressureGrad", "Shifting"};
 
 PetscErrorCode LogRegisterStages(LogStages *s) {
   PetscFunctionBeginUser;

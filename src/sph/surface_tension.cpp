@@ -25,7 +25,8 @@
 // they are left out of every sum. Stable for dt <= 0.25 sqrt(rho_m h^3 / (2 pi sigma)) (Brackbill et al.'s
 // capillary limit, in SphMethod::StableDt).
 #include "common/log.hpp"
-#include "sph/forces.hpp"
+#include "common/options.hpp"
+#include "sph/effects.hpp"
 #include <cmath>
 
 namespace dcflow::sph {
@@ -135,6 +136,44 @@ PetscErrorCode SurfaceTensionPredict(const Context &c, double sigma, double dt, 
   std::copy(ks.begin(), ks.end(), w.kappa.begin());
   PetscCall(PetscLogEventEnd(ev, 0, 0, 0, 0));
   PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+namespace {
+class SurfaceTension : public SphEffect {
+public:
+  const char *Name() const override { return "surface_tension"; }
+  PetscErrorCode SetUp(SphState &s) override {
+    PetscFunctionBeginUser;
+    DcCheckInput(
+        !s.scene->Void(),
+        "option -effects surface_tension: method sph takes the capillary force from the colour of two "
+        "fluids and needs an ambient fluid (-ambient_rho > 0)");
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  PetscErrorCode Predict(SphState &s, double dt, std::vector<double> &us, std::vector<double> &vs) override {
+    return SurfaceTensionPredict(s.ctx, s.scene->sigma, dt, us, vs, w_);
+  }
+  // Brackbill et al. (1992): a capillary wave must not cross h in a step.
+  PetscErrorCode StableDt(SphState &s, DtLimit *lim) override {
+    const Scene &sc = *s.scene;
+    const double rho_m = 0.5 * (sc.dense.rho + sc.ambient.rho), h = s.h;
+    lim->Min(0.25 * std::sqrt(rho_m * h * h * h / (2 * M_PI * sc.sigma)), "capillary");
+    return PETSC_SUCCESS;
+  }
+  // The curvature of the last step (0 away from the interface and before the first).
+  void Fields(const SphState &s, std::vector<ParticleField> *f) const override {
+    std::vector<double> kappa = w_.kappa;
+    kappa.resize(s.P.n_own, 0.0);
+    f->push_back({"kappa", "1/m", std::move(kappa)});
+  }
+
+private:
+  SurfaceTensionWork w_;
+};
+} // namespace
+
+std::unique_ptr<SphEffect> SurfaceTensionCreate() {
+  return std::make_unique<SurfaceTension>();
 }
 
 } // namespace dcflow::sph

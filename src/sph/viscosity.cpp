@@ -23,9 +23,11 @@
 // replaces nu_t on a wall face (the model's nu_t there, from the mirror's gradient U / y, is ~60 nu in a
 // dam-break surge at dx = 2 mm, ten times the law's). The wall-normal part keeps the mirror and mu.
 #include "common/log.hpp"
-#include "sph/forces.hpp"
+#include "common/options.hpp"
+#include "sph/effects.hpp"
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 namespace dcflow::sph {
 
@@ -210,6 +212,131 @@ PetscErrorCode SpsEddyViscosity(const Context &c, double cs, const std::vector<d
     nut[a] = l2 * std::sqrt(2 * (gxx * gxx + gyy * gyy + 2 * sxy * sxy));
   }
   PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+namespace {
+const char *const sgs_names[] = {"none", "smagorinsky"};
+const char *const wallfn_names[] = {"none", "loglaw"};
+
+class Viscosity : public SphEffect {
+public:
+  const char *Name() const override { return "viscosity"; }
+  PetscErrorCode SetFromOptions() override {
+    PetscFunctionBeginUser;
+    PetscCall(OptionCheckReal("-sph_wall_beta_max"));
+    PetscOptionsBegin(PETSC_COMM_WORLD, NULL, "ISPH effect viscosity (eqs. 2-3)", "SPH");
+    PetscCall(
+        PetscOptionsEList("-sph_sgs",
+                          "Sub-particle-scale turbulence: none (the paper's laminar viscosity), smagorinsky "
+                          "(eddy viscosity (Cs dx)^2 |S| from the SPH velocity gradient, added to the "
+                          "Morris term; Gotoh, Shibahara & Sakai 2001)",
+                          "", sgs_names, 2, sgs_names[sgs_], &sgs_, NULL));
+    if (sgs_ == 1)
+      PetscCall(PetscOptionsReal(
+          "-sph_sgs_cs", "Smagorinsky constant of -sph_sgs smagorinsky (Dalrymple & Rogers 2006: 0.12)", "",
+          cs_, &cs_, NULL));
+    PetscCall(
+        PetscOptionsEList("-sph_wall_function",
+                          "Shear of a no-slip wall: none (the viscous term's no-slip mirror, the paper's), "
+                          "loglaw (the smooth-wall log law u / u_tau = ln(E y+) / kappa, kappa 0.41, E 9.8, "
+                          "at each particle's wall distance, for spacings too coarse for the viscous "
+                          "sublayer; Launder & Spalding 1974)",
+                          "", wallfn_names, 2, wallfn_names[wallfn_], &wallfn_, NULL));
+    PetscCall(PetscOptionsReal(
+        "-sph_wall_beta_max",
+        "No-slip walls: the cap of the wall velocity factor beta = 1 + d_b / d_a (6: none on "
+        "the lattice of three layers; Morris et al. 1997's 1.5 lets the first fluid row "
+        "slip, a Poiseuille flow 4 % too fast)",
+        "", beta_max_, &beta_max_, NULL));
+    PetscOptionsEnd();
+    if (sgs_ == 1) PetscCall(OptionRequirePositive("-sph_sgs_cs", cs_));
+    DcCheckInput(beta_max_ >= 1, "option -sph_wall_beta_max: %.6g must be >= 1", beta_max_);
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  PetscErrorCode SetUp(SphState &s) override {
+    PetscFunctionBeginUser;
+    const Scene &sc = *s.scene;
+    DcCheckInput(wallfn_ == 0 || std::count(sc.bc.begin(), sc.bc.end(), Bc::Wall) > 0,
+                 "option -sph_wall_function %s: the scene has no no-slip wall (-bc_* wall)",
+                 wallfn_names[wallfn_]);
+    s.ctx.wall_function = wallfn_ == 1;
+    s.ctx.beta_max = beta_max_;
+    if (sgs_ == 1) PetscCall(LogEvent("SGSModel", &ev_sgs_));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  PetscErrorCode Predict(SphState &s, double dt, std::vector<double> &us, std::vector<double> &vs) override {
+    PetscFunctionBeginUser;
+    Particles &P = s.P;
+    double nuw = 0;
+    PetscCall(P.Refresh(us, vs));
+    if (sgs_ == 1) { // the eddy viscosity from the velocities at step n, added to mu for this step
+      PetscCall(PetscLogEventBegin(ev_sgs_, 0, 0, 0, 0));
+      nut_.assign(P.n_all, 0.0);
+      BuildSupportPairs(s.ctx, &sp_);
+      PetscCall(SpsEddyViscosity(s.ctx, cs_, P.u, P.v, nut_, &sp_));
+      PetscCall(P.Refresh(nut_));
+      double loc = 0;
+      for (PetscInt a = 0; a < P.n_own; ++a) loc = std::max(loc, nut_[a]);
+      PetscCallMPI(MPI_Allreduce(&loc, &nut_max_, 1, MPI_DOUBLE, MPI_MAX, P.comm));
+      PetscCall(PetscLogEventEnd(ev_sgs_, 0, 0, 0, 0));
+      PetscCall(ViscosityPredict(s.ctx, dt, us, vs, &nut_, &sp_, wallfn_ ? &nuw : nullptr));
+    } else
+      PetscCall(ViscosityPredict(s.ctx, dt, us, vs, nullptr, nullptr, wallfn_ ? &nuw : nullptr));
+    if (wallfn_) PetscCallMPI(MPI_Allreduce(&nuw, &nu_wall_max_, 1, MPI_DOUBLE, MPI_MAX, P.comm));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  PetscErrorCode StableDt(SphState &s, DtLimit *lim) override {
+    const Scene &sc = *s.scene;
+    const double nu =
+        std::max(std::max(sc.dense.nu, sc.Void() ? 0.0 : sc.ambient.nu) + nut_max_, nu_wall_max_);
+    if (nu > 0) lim->Min(0.125 * s.h * s.h / nu, "viscous");
+    return PETSC_SUCCESS;
+  }
+  // The last step's eddy and wall viscosities, which bound the next step (viscous): without them a restarted
+  // run's first step could take a larger dt than the unbroken run's.
+  PetscErrorCode Checkpoint(PetscViewer h5) const override {
+    PetscFunctionBeginUser;
+    PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_nut_max", PETSC_REAL, &nut_max_));
+    PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_wall_nu_max", PETSC_REAL, &nu_wall_max_));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  PetscErrorCode Restart(PetscViewer h5) override {
+    PetscFunctionBeginUser;
+    // Each only when this run computes it too (else a stale value would bound every step).
+    for (auto [name, val, on] : {std::tuple{"sph_nut_max", &nut_max_, sgs_ == 1},
+                                 std::tuple{"sph_wall_nu_max", &nu_wall_max_, wallfn_ == 1}}) {
+      PetscBool has;
+      PetscCall(PetscViewerHDF5HasAttribute(h5, "/", name, &has));
+      if (has && on) PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", name, PETSC_REAL, NULL, val));
+    }
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  void Describe(Json *j) const override {
+    j->Str("sph_sgs", sgs_names[sgs_]);
+    if (sgs_ == 1) j->Num("sph_sgs_cs", cs_).Num("sph_sgs_nut_max", nut_max_);
+    j->Str("sph_wall_function", wallfn_names[wallfn_]);
+    if (wallfn_) j->Num("sph_wall_nu_max", nu_wall_max_);
+  }
+  void Define(Definition *d) const override {
+    d->Add("-sph_sgs", sgs_names[sgs_]);
+    d->Add("-sph_wall_function", wallfn_names[wallfn_]);
+  }
+
+private:
+  PetscInt sgs_ = 0, wallfn_ = 0;
+  double cs_ = 0.12, beta_max_ = 6;
+  // -sph_sgs smagorinsky: the eddy viscosity of the last step (owned and ghosts), its largest value (the
+  // viscous dt bound) and the support's pairs at x^n, shared by the SGS and viscous sums.
+  std::vector<double> nut_;
+  double nut_max_ = 0;
+  SupportPairs sp_;
+  double nu_wall_max_ = 0; // -sph_wall_function loglaw: its largest wall viscosity at the last step
+  PetscLogEvent ev_sgs_ = 0;
+};
+} // namespace
+
+std::unique_ptr<SphEffect> ViscosityCreate() {
+  return std::make_unique<Viscosity>();
 }
 
 } // namespace dcflow::sph

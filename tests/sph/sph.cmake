@@ -238,9 +238,12 @@ cli_error(sph_sgs_cs_without_model 1 "option -sph_sgs_cs was not used" ${SPH_LOC
 cli_error(sph_sgs_unknown 1 "Unknown option dynamic for -sph_sgs" ${SPH_LOCK} -sph_sgs dynamic)
 cli_error(sph_wall_function_unknown 1 "Unknown option spalding for -sph_wall_function" ${SPH_LOCK}
           -sph_wall_function spalding)
-cli_error(sph_wall_function_inviscid 1 "option -sph_wall_function loglaw: a wall function needs effect viscosity"
+cli_error(sph_wall_function_inviscid 1 "option -sph_wall_function loglaw: needs effect viscosity in -effects"
           -options_file ${CMAKE_CURRENT_BINARY_DIR}/inviscid.opts -options_file ${OPTS}/methods/sph.opts
           -sph_wall_function loglaw)
+# An option of an effect the scene does not list is refused by name (the effect is never constructed).
+cli_error(sph_option_of_absent_effect 1 "option -sph_buoyancy full: needs effect gravity in -effects"
+          -options_file ${OPTS}/scenes/taylor_green.opts -options_file ${OPTS}/methods/sph.opts -sph_buoyancy full)
 cli_error(sph_wall_function_no_wall 1 "option -sph_wall_function loglaw: the scene has no no-slip wall"
           -options_file ${OPTS}/scenes/taylor_green.opts -options_file ${OPTS}/methods/sph.opts
           -sph_wall_function loglaw)
@@ -433,13 +436,19 @@ dcflow_test(validation_dam_break_sph_air "validation;mpi2" ${DCFLOW_PYTHON}
 # (two steps each).
 set(SPH_AIR -options_file ${OPTS}/scenes/internal_seiche.opts -options_file ${OPTS}/methods/sph.opts -sph_dx 0.02
     -dense_rho 1000 -ambient_rho 1 -t_end 3e-4)
-dcflow_test(cli_sph_large_ratio_warning cli ${MPIRUN} -n 1 ${DCFLOW} ${SPH_AIR}
+dcflow_test(cli_sph_large_ratio_warning cli ${MPIRUN} -n 1 ${DCFLOW} ${SPH_AIR} -sph_ambient particles
             -output_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_sph_large_ratio_warning -output_overwrite)
 set_tests_properties(cli_sph_large_ratio_warning PROPERTIES PASS_REGULAR_EXPRESSION
                      "warning: density ratio 1000 under gravity with -sph_buoyancy stratified -sph_shift 2:")
 dcflow_test(cli_sph_large_ratio_quiet cli ${MPIRUN} -n 1 ${DCFLOW} ${SPH_AIR} -options_file
             ${OPTS}/methods/sph_large_ratio.opts -output_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_sph_large_ratio_quiet -output_overwrite)
 set_tests_properties(cli_sph_large_ratio_quiet PROPERTIES FAIL_REGULAR_EXPRESSION "warning: density ratio")
+# sph.opts alone carries the gas above the liquid as a void (-sph_ambient auto), and says so.
+dcflow_test(cli_sph_ambient_auto cli ${MPIRUN} -n 1 ${DCFLOW} ${SPH_AIR}
+            -output_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_sph_ambient_auto -output_overwrite)
+set_tests_properties(cli_sph_ambient_auto PROPERTIES PASS_REGULAR_EXPRESSION
+                     "-sph_ambient auto: the ISPH carries the ambient \\(density ratio 1000\\) as a void"
+                     FAIL_REGULAR_EXPRESSION "warning: density ratio")
 cli_error(sph_pair_density_unknown 1 "Unknown option harmonic for -sph_pair_density" ${SPH_LOCK} -sph_pair_density harmonic)
 # The oscillating drop (scenes/oscillating_drop.opts, R = 0.2, sigma = 1) at Basilisk's density ratio 1000 (outside
 # 0.001), dx = 0.02 (R/10), 2 ranks, two periods: the n = 2 period against Lamb's (1932, art. 275, 2D form; 0.2295
