@@ -18,7 +18,7 @@ const std::vector<Column> &DiagnosticsColumns() {
       {"ppe_iterations", "1", "iterations of the step's pressure solve"},
       {"wall_s", "s", "wall-clock time since the run started (a restart goes on from the checkpoint's)"},
       {"cfl", "1", "advective Courant number of the step"},
-      {"nose_x", "m", "the foremost point of the dense fluid over every row"},
+      {"nose_x", "m", "the foremost point of the dense fluid over every row (0 without a dense fluid)"},
       // VOF-LES.
       {"f_min", "1", "LES: smallest dense fraction of a cell (0 when bounded)"},
       {"f_max", "1", "LES: largest dense fraction of a cell (1 when bounded)"},
@@ -27,7 +27,8 @@ const std::vector<Column> &DiagnosticsColumns() {
       {"div_max", "1/s", "LES: largest |div u| of a cell after the projection"},
       {"mom_iterations", "1", "LES: iterations of the implicit momentum solves (-les_viscous implicit)"},
       {"f_clip", "1", "LES: largest excursion outside [0, 1] the step's VOF transport clipped"},
-      {"ppe_pc_rebuilt", "1", "LES: 1 when the step built a new pressure preconditioner (-les_ppe_reuse_pc)"},
+      {"ppe_pc_rebuilt", "1",
+       "1 when the step built a new pressure preconditioner (-les_ppe_reuse_pc, -sph_ppe_reuse_pc)"},
       {"nut_ratio_max", "1", "LES: largest eddy viscosity over the molecular one, nu_t / nu (-les_sgs)"},
       {"sgs_coef_mean", "1", "LES: mean (C_s D)^2 over the cells, D the Van Driest damping (-les_sgs)"},
       // ISPH.

@@ -175,6 +175,8 @@ PetscErrorCode LesMethod::SetFromOptions() {
   DcCheckInput(resolution_ >= 1, "option -les_resolution: %d must be >= 1", (int)resolution_);
   DcCheckInput((!nx_set_ || nx_ >= 4) && (!ny_set_ || ny_ >= 4),
                "options -les_nx %d, -les_ny %d: need at least 4 cells each way", (int)nx_, (int)ny_);
+  DcCheckInput(!nx_set_ || !ny_set_ || nx_ * (double)ny_ <= 1e9,
+               "options -les_nx %d, -les_ny %d: more than 1e9 cells", (int)nx_, (int)ny_);
   PetscCall(OptionRequirePositive("-les_cfl", cfl_));
   DcCheckInput(cfl_ <= 0.5, "option -les_cfl: %.6g must be <= 0.5 (the VOF sweeps stay bounded below 1/2)",
                (double)cfl_);
@@ -653,7 +655,7 @@ PetscErrorCode LesMethod::Diagnose(Diagnostics *d) {
   d->mass_dense = sum[0];
   d->kinetic_energy = sum[1];
   d->front_x = phase_ ? PetscMax(gmax[0], 0.0) : 0.0;
-  d->nose_x = phase_ ? PetscMax(gmax[4], 0.0) : NAN;
+  d->nose_x = phase_ ? PetscMax(gmax[4], 0.0) : 0.0; // one fluid: no dense fluid, 0 like front_x
   d->extra = {{"f_min", phase_ ? -gmax[2] : 0.0},
               {"f_max", phase_ ? gmax[1] : 0.0},
               {"u_max", gmax[3]},
