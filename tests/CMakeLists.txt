@@ -241,6 +241,22 @@ dcflow_test(effects_listed_have_events_sph "unit;mpi2" ${EV} --out ${CMAKE_CURRE
             ${OPTS}/scenes/lock_exchange_paper.opts -options_file ${OPTS}/methods/sph.opts -sph_dx 0.01
             -sph_sgs smagorinsky -max_steps 5)
 
+# --- every shipped scene under each method file alone: runs to its end (shortened for CI in the
+# script's table) or is refused in one line as beyond the method ------------------------------------------------
+foreach(n 1 2)
+  if(n EQUAL 2)
+    set(l "cli;mpi2")
+  else()
+    set(l cli)
+  endif()
+  dcflow_test(scene_walk_sph_n${n} "${l}" ${DCFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scene_walk.py ${DCFLOW}
+              "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/scene_walk_sph_n${n} -n ${n} --method sph
+              --not-provided lock_exchange_miscible --)
+  dcflow_test(scene_walk_les_n${n} "${l}" ${DCFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scene_walk.py ${DCFLOW}
+              "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/scene_walk_les_n${n} -n ${n} --method les
+              --not-provided hydrostatic_tank,poiseuille --)
+endforeach()
+
 # --- stability: hard cases stay stable (issue 6) --------------------------------------------------------------------
 # Coarse grid at high Reynolds number (nu = 1e-7, 150 x 15) with and without the dynamic model, to t/t0 = 20: the
 # kinetic energy stays below the available potential energy of the lock, Delta rho g V (H/2 - h_spread/2) =
