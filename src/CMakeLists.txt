@@ -48,6 +48,7 @@ add_library(dcflow_core STATIC
   sph/gravity.cpp
   sph/viscosity.cpp
   sph/surface_tension.cpp
+  sph/diffusion.cpp
   sph/register.cpp
   sph/search.cpp
   sph/continuity.cpp

@@ -20,8 +20,10 @@ const std::vector<Column> &DiagnosticsColumns() {
       {"cfl", "1", "advective Courant number of the step"},
       {"nose_x", "m", "the foremost point of the dense fluid over every row"},
       // VOF-LES.
-      {"f_min", "1", "LES: smallest dense fraction of a cell (0 when bounded)"},
-      {"f_max", "1", "LES: largest dense fraction of a cell (1 when bounded)"},
+      {"f_min", "1",
+       "smallest dense fraction of a cell (ISPH, effect diffusion: of a particle; 0 when bounded)"},
+      {"f_max", "1",
+       "largest dense fraction of a cell (ISPH, effect diffusion: of a particle; 1 when bounded)"},
       {"u_max", "m/s", "largest speed (LES: cell-centred; ISPH: of a fluid particle)"},
       {"p_max", "Pa", "largest pressure (LES: less the ambient's hydrostatic part)"},
       {"div_max", "1/s", "LES: largest |div u| of a cell after the projection"},

@@ -62,6 +62,7 @@ PetscErrorCode Particles::Create(MPI_Comm c, const ParticleBox &b, double radius
   PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, "phase", 1, PETSC_INT));
   PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, "kind", 1, PETSC_INT));
   PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, "gid", 1, PETSC_INT));
+  if (carry_c) PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, "concentration", 1, PETSC_REAL));
   PetscCall(DMSwarmFinalizeFieldRegister(swarm_));
   PetscCall(DMSwarmSetLocalSizes(swarm_, 0, 16));
   PetscCall(DMSetUp(swarm_)); // on every rank (PETSC_3.18_NOTES.md)
@@ -94,29 +95,33 @@ void Particles::SortOwned() {
 
 // Owned state to the swarm's fields (to_swarm) or back.
 PetscErrorCode Particles::SwarmCopy(bool to_swarm) {
-  PetscReal *c, *vel, *pr;
+  PetscReal *xy, *vel, *pr, *cc = nullptr;
   PetscInt *ph, *kd, *id;
   PetscFunctionBeginUser;
-  PetscCall(DMSwarmGetField(swarm_, DMSwarmPICField_coor, NULL, NULL, (void **)&c));
+  PetscCall(DMSwarmGetField(swarm_, DMSwarmPICField_coor, NULL, NULL, (void **)&xy));
   PetscCall(DMSwarmGetField(swarm_, "velocity", NULL, NULL, (void **)&vel));
   PetscCall(DMSwarmGetField(swarm_, "pressure", NULL, NULL, (void **)&pr));
   PetscCall(DMSwarmGetField(swarm_, "phase", NULL, NULL, (void **)&ph));
   PetscCall(DMSwarmGetField(swarm_, "kind", NULL, NULL, (void **)&kd));
   PetscCall(DMSwarmGetField(swarm_, "gid", NULL, NULL, (void **)&id));
+  if (carry_c) PetscCall(DMSwarmGetField(swarm_, "concentration", NULL, NULL, (void **)&cc));
   for (PetscInt a = 0; a < n_own; ++a)
     if (to_swarm) {
-      c[2 * a] = x[a], c[2 * a + 1] = y[a], vel[2 * a] = u[a], vel[2 * a + 1] = v[a], pr[a] = p[a];
+      xy[2 * a] = x[a], xy[2 * a + 1] = y[a], vel[2 * a] = u[a], vel[2 * a + 1] = v[a], pr[a] = p[a];
       ph[a] = phase[a], kd[a] = kind[a], id[a] = gid[a];
+      if (cc) cc[a] = c[a];
     } else {
-      x[a] = c[2 * a], y[a] = c[2 * a + 1], u[a] = vel[2 * a], v[a] = vel[2 * a + 1], p[a] = pr[a];
+      x[a] = xy[2 * a], y[a] = xy[2 * a + 1], u[a] = vel[2 * a], v[a] = vel[2 * a + 1], p[a] = pr[a];
       phase[a] = ph[a], kind[a] = kd[a], gid[a] = id[a];
+      if (cc) c[a] = cc[a];
     }
+  if (cc) PetscCall(DMSwarmRestoreField(swarm_, "concentration", NULL, NULL, (void **)&cc));
   PetscCall(DMSwarmRestoreField(swarm_, "gid", NULL, NULL, (void **)&id));
   PetscCall(DMSwarmRestoreField(swarm_, "kind", NULL, NULL, (void **)&kd));
   PetscCall(DMSwarmRestoreField(swarm_, "phase", NULL, NULL, (void **)&ph));
   PetscCall(DMSwarmRestoreField(swarm_, "pressure", NULL, NULL, (void **)&pr));
   PetscCall(DMSwarmRestoreField(swarm_, "velocity", NULL, NULL, (void **)&vel));
-  PetscCall(DMSwarmRestoreField(swarm_, DMSwarmPICField_coor, NULL, NULL, (void **)&c));
+  PetscCall(DMSwarmRestoreField(swarm_, DMSwarmPICField_coor, NULL, NULL, (void **)&xy));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

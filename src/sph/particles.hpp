@@ -68,6 +68,10 @@ public:
   std::vector<double> x, y, u, v, p;
   std::vector<PetscInt> phase, kind, gid;
   std::vector<PetscInt> row; // global row of the PPE matrix: row_offset + owned index, sent to ghosts
+  // Effect diffusion's dense fraction (diffusion.cpp), carried only when carry_c is set before Create(): it
+  // then migrates, sorts and reaches the ghosts with the state; without the effect it stays empty.
+  std::vector<double> c;
+  bool carry_c = false;
   ParticleBox box{};
   // Periodic in x with this period (0: not): Migrate() first wraps the owned x into [0, period) and the halo
   // sends the particles near one end to the other, shifted. Between two migrations an owned x may drift past
@@ -81,7 +85,10 @@ private:
   double cell_ = 0, wx_ = 1;
   PetscInt c0_ = 0, c1_ = 0;
   bool last_ = true;
-  std::vector<std::vector<double> *> Reals() { return {&x, &y, &u, &v, &p}; }
+  std::vector<std::vector<double> *> Reals() {
+    if (carry_c) return {&x, &y, &u, &v, &p, &c};
+    return {&x, &y, &u, &v, &p};
+  }
   std::vector<std::vector<PetscInt> *> Ints() { return {&phase, &kind, &gid, &row}; }
   void SortOwned();
   // Adds each ghost's periodic shift to its x (px: the ghost slots just refreshed from the owners' x).

@@ -38,6 +38,7 @@ PetscErrorCode SphRegisterAll(const Scene &scene, std::vector<std::unique_ptr<Sp
   }
   if (scene.effects.Has("viscosity")) effects->push_back(ViscosityCreate());
   if (scene.effects.Has("surface_tension")) effects->push_back(SurfaceTensionCreate());
+  if (scene.effects.Has("diffusion")) effects->push_back(DiffusionCreate());
   for (auto &e : *effects) PetscCall(e->SetFromOptions());
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -48,6 +49,7 @@ PetscErrorCode SphEffectsHelp() {
   all.push_back(GravityCreate());
   all.push_back(ViscosityCreate());
   all.push_back(SurfaceTensionCreate());
+  all.push_back(DiffusionCreate());
   for (auto &e : all) PetscCall(e->SetFromOptions());
   PetscFunctionReturn(PETSC_SUCCESS);
 }

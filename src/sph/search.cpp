@@ -6,6 +6,7 @@
 // layers' partners.
 #include "common/log.hpp"
 #include "common/options.hpp"
+#include "sph/effects.hpp"
 #include "sph/rooms.hpp"
 #include <algorithm>
 #include <cmath>
@@ -59,15 +60,18 @@ PetscErrorCode Search::BuildLists(SphState &s) {
   PetscCall(P.BuildHalo(s.Radius()));
   // The density, mass and viscosity of each particle (owned and ghosts) from its phase: the particles are
   // incompressible, so these are the phase's at every step (eq. 5 measures the compression a step would
-  // cause, and the PPE removes it).
+  // cause, and the PPE removes it). Under effect diffusion, from its dense fraction (the fluids mixed).
   const Scene &sc = *s.scene;
   Context &c = s.ctx;
   c.rho0.resize(P.n_all), c.mass.resize(P.n_all), c.mu.resize(P.n_all);
   const bool viscous = sc.effects.Has("viscosity");
-  for (PetscInt a = 0; a < P.n_all; ++a) {
-    const Fluid &f = P.phase[a] == 0 ? sc.dense : sc.ambient;
-    c.rho0[a] = f.rho, c.mass[a] = f.rho * c.V, c.mu[a] = viscous ? f.Mu() : 0.0;
-  }
+  if (P.carry_c)
+    MixtureConstants(s);
+  else
+    for (PetscInt a = 0; a < P.n_all; ++a) {
+      const Fluid &f = P.phase[a] == 0 ? sc.dense : sc.ambient;
+      c.rho0[a] = f.rho, c.mass[a] = f.rho * c.V, c.mu[a] = viscous ? f.Mu() : 0.0;
+    }
   PetscCall(PetscLogEventBegin(ev_, 0, 0, 0, 0));
   BuildNeighbours(P.x, P.y, (int)P.n_own, s.Radius(), P.box.x0, P.box.y0, P.box.x1, P.box.y1, &s.nl);
   PetscCall(PetscLogEventEnd(ev_, 0, 0, 0, 0));

@@ -220,6 +220,9 @@ PetscErrorCode SphMethod::ChooseAmbient(const Scene &scene) {
   DcCheckInput(contrast_ == 1, "option -sph_ambient void: -sph_density_contrast needs the ambient fluid");
   DcCheckInput(!scene.effects.Has("surface_tension"),
                "option -sph_ambient void: the capillary force needs the ambient fluid's particles");
+  DcCheckInput(
+      !scene.effects.Has("diffusion"),
+      "option -sph_ambient void: effect diffusion mixes the dense fluid with the ambient's particles");
   DcCheckInput(scene.initial_flow == Scene::InitialFlow::None,
                "option -sph_ambient void: -initial_flow needs a fluid-filled box");
   contrasted_ = scene;
@@ -293,7 +296,7 @@ PetscErrorCode SphMethod::SetUp(const Scene &scene_in) {
   }
   DcCheckInput(scene.initial_flow == Scene::InitialFlow::None || !scene.Void(),
                "option -initial_flow: needs a fluid-filled box (-ambient_rho > 0)");
-  for (const char *e : {"gravity", "viscosity", "interface", "surface_tension"})
+  for (const char *e : {"gravity", "viscosity", "interface", "surface_tension", "diffusion"})
     if (scene.effects.Has(e)) effect_names_.push_back(e);
   s_.gravity = scene.effects.Has("gravity") && scene.gravity != 0;
   s_.ctx.gx = scene.effects.Has("gravity") ? scene.gravity_x : 0.0;
@@ -402,6 +405,7 @@ PetscErrorCode SphMethod::SetUp(const Scene &scene_in) {
     const auto &sd = seeds[k];
     if (!P.InMyColumns(sd.x)) continue;
     P.x[n] = sd.x, P.y[n] = sd.y, P.kind[n] = sd.kind, P.phase[n] = sd.phase, P.gid[n] = (PetscInt)k;
+    if (P.carry_c) P.c[n] = sd.phase == 0 ? 1.0 : 0.0; // effect diffusion: the dense fraction
     P.u[n] = P.v[n] = 0;
     if (sd.kind == FluidParticle && scene.initial_flow == Scene::InitialFlow::TaylorGreen) {
       const double k0 = M_PI / scene.lx;
@@ -589,6 +593,7 @@ PetscErrorCode SphMethod::Commit(double dt, double umax, double rho_err, double 
   PetscCall(P.Refresh(P.u, P.v));
   PetscCall(P.Refresh(P.p));
   ++search_.since_build, dt_prev_ = dt;
+  for (auto &e : effects_) PetscCall(e->Commit(s_));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -603,6 +608,8 @@ PetscErrorCode SphMethod::Diagnose(Diagnostics *d) {
   std::vector<double> cnt(2 * nb, 0), gcnt(2 * nb), bx(nb, -1e300), gbx(nb);
   // loc[2]: fluid particles beyond a wall (the step's guard and the shifting must leave none).
   double loc[3] = {0, 0, 0}, sum[3], mx[4] = {-1e300, 0, -1e300, -1e300}, gmx[4];
+  double crange[2] = {-1e300, -1e300}, gcrange[2]; // effect diffusion: max c, max -c
+  const bool mixing = s_.P.carry_c;
   for (PetscInt a = 0; a < s_.P.n_own; ++a) {
     if (s_.P.kind[a] != FluidParticle) continue;
     const bool dense = s_.P.phase[a] == 0;
@@ -610,7 +617,12 @@ PetscErrorCode SphMethod::Diagnose(Diagnostics *d) {
     if ((s_.ctx.wall[Left] && s_.P.x[a] < 0) || (s_.ctx.wall[Right] && s_.P.x[a] > s.lx) ||
         (s_.ctx.wall[Bottom] && s_.P.y[a] < 0) || (s_.ctx.wall[Top] && s_.P.y[a] > s.ly))
       loc[2] += 1;
-    if (dense) loc[0] += m, mx[0] = std::max(mx[0], s_.P.x[a]);
+    if (mixing) { // the dense fluid's share of every particle
+      loc[0] += s_.P.c[a] * s.dense.rho * s_.ctx.V;
+      crange[0] = std::max(crange[0], s_.P.c[a]), crange[1] = std::max(crange[1], -s_.P.c[a]);
+    } else if (dense)
+      loc[0] += m;
+    if (dense) mx[0] = std::max(mx[0], s_.P.x[a]);
     loc[1] += 0.5 * m * (s_.P.u[a] * s_.P.u[a] + s_.P.v[a] * s_.P.v[a]);
     mx[1] = std::max(mx[1], std::hypot(s_.P.u[a], s_.P.v[a]));
     mx[2] = std::max(mx[2], s_.P.p[a]);
@@ -680,6 +692,11 @@ PetscErrorCode SphMethod::Diagnose(Diagnostics *d) {
               {"nn_p99", p99},
               {"nn_max", -gext[1]}};
   if (search_.check) d->extra.emplace_back("nbr_missed", (PetscReal)search_.missed);
+  if (mixing) {
+    PetscCallMPI(MPI_Allreduce(crange, gcrange, 2, MPI_DOUBLE, MPI_MAX, s_.P.comm));
+    d->extra.emplace_back("f_min", -gcrange[1]);
+    d->extra.emplace_back("f_max", gcrange[0]);
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -697,7 +714,8 @@ PetscErrorCode SphMethod::WriteFields(PetscViewer h5, const char *group, bool ch
       {"x", s_.P.x.data()}, {"y", s_.P.y.data()}, {"u", s_.P.u.data()}, {"v", s_.P.v.data()},
       {"p", s_.P.p.data()}, {"phase", ph.data()}, {"kind", kd.data()},  {"id", id.data()}};
   if (!checkpoint) f.emplace_back("rho", rho.data()); // a checkpoint derives it from the phase
-  if (extra)                                          // the effects' fields
+  if (checkpoint && s_.P.carry_c) f.emplace_back("c", s_.P.c.data()); // effect diffusion's dense fraction
+  if (extra)                                                          // the effects' fields
     for (const auto &e : *extra) f.emplace_back(e.name, e.values.data());
   PetscCall(PetscViewerHDF5PushGroup(h5, group));
   for (auto &[name, data] : f) {
@@ -714,8 +732,8 @@ PetscErrorCode SphMethod::WriteFields(PetscViewer h5, const char *group, bool ch
 PetscErrorCode SphMethod::WriteSnapshot(PetscViewer h5, const std::string &name, std::string *xdmf) {
   static const char *const kind_legend = "0 fluid, 1 wall left, 2 wall right, 3 wall bottom, 4 wall top";
   static const char *const phase_legend = "0 dense fluid, 1 ambient fluid (one-fluid scene: 1, free-surface "
-                                          "scene: 0); a wall particle: the fluid "
-                                          "beside it";
+                                          "scene: 0; effect diffusion: 0 where c >= 1/2); a wall particle: "
+                                          "the fluid beside it";
   PetscFunctionBeginUser;
   const PetscInt n = s_.P.n_own;
   PetscCall(WriteFileInfo(h5, Name(), *scene_));
@@ -849,9 +867,11 @@ PetscErrorCode SphMethod::Restart(PetscViewer h5) {
     PetscCall(VecDestroy(&w));
     PetscFunctionReturn(PETSC_SUCCESS);
   };
-  std::vector<std::vector<double>> data(8);
+  std::vector<const char *> names = {"x", "y", "u", "v", "p", "phase", "kind", "id"};
+  if (s_.P.carry_c) names.push_back("c"); // effect diffusion's dense fraction
+  std::vector<std::vector<double>> data(names.size());
   int k = 0;
-  for (const char *name : {"x", "y", "u", "v", "p", "phase", "kind", "id"}) PetscCall(load(name, &data[k++]));
+  for (const char *name : names) PetscCall(load(name, &data[k++]));
   std::vector<double> counts, xb, yb;
   PetscMPIInt rank, size;
   PetscCallMPI(MPI_Comm_rank(s_.P.comm, &rank));
@@ -876,6 +896,7 @@ PetscErrorCode SphMethod::Restart(PetscViewer h5) {
       s_.P.x[n] = data[0][k], s_.P.y[n] = data[1][k], s_.P.u[n] = data[2][k], s_.P.v[n] = data[3][k];
       s_.P.p[n] = data[4][k], s_.P.phase[n] = (PetscInt)data[5][k], s_.P.kind[n] = (PetscInt)data[6][k];
       s_.P.gid[n] = (PetscInt)data[7][k];
+      if (s_.P.carry_c) s_.P.c[n] = data[8][k];
       ++n;
     }
   };
@@ -966,7 +987,7 @@ void SphMethod::Describe(Json *j) const {
 } // namespace
 
 std::vector<std::string> SphProvidedEffects() {
-  return {"gravity", "viscosity", "interface", "surface_tension"};
+  return {"gravity", "viscosity", "interface", "surface_tension", "diffusion"};
 }
 std::unique_ptr<Method> SphCreate() {
   return std::make_unique<SphMethod>();
