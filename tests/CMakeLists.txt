@@ -101,8 +101,6 @@ cli_error(ellipse_count 1 "option -dense_ellipse: needs 4 numbers per ellipse cx
           -options_file ${OPTS}/scenes/oscillating_drop.opts -dense_ellipse 0.8,0.8,0.2)
 cli_error(region_swapped 1 "-dense_region: box 0.3,0,0.1,0.2 needs x0 < x1" ${LOCK} -dense_region 0.3,0,0.1,0.2)
 cli_error(unknown_effect 1 "-effects: unknown effect 'interfac'" ${LOCK} -effects gravity,viscosity,interfac)
-cli_error(effect_method_lacks 1 "method 'sph' does not provide effect 'diffusion'"
-          -options_file ${OPTS}/scenes/lock_exchange_miscible.opts -method sph)
 cli_error(sgs_option_without_model 1 "option -les_sgs_cs was not used" ${LOCK} -les_sgs_cs 0.1)
 cli_error(mom_option_explicit 1 "option -mom_ksp_type was not used" ${LOCK} -mom_ksp_type gmres)
 cli_error(unlisted_effect_option 1 "-surface_tension_sigma belongs to effect 'surface_tension'" ${LOCK}
@@ -230,16 +228,21 @@ dcflow_test(effects_listed_have_events "unit;mpi2" ${EV} --out ${CMAKE_CURRENT_B
             --absent Diffusion -- -options_file ${OPTS}/scenes/lock_exchange_paper.opts
             -options_file ${OPTS}/methods/les_coarse.opts -les_sgs dynamic -les_viscous implicit
             -options_file ${OPTS}/solvers/mom_bcgs_ilu.opts -bc_right outflow -max_steps 5)
-# The same for ISPH: the lock exchange registers no surface-tension or SGS event; the paper's immiscible lock
-# exchange (surface tension 0.07 N/m) under -method sph does.
+# The same for ISPH: the lock exchange registers no surface-tension, SGS or diffusion event; the paper's immiscible
+# lock exchange (surface tension 0.07 N/m) under -method sph does.
 dcflow_test(effects_absent_cost_nothing_sph "unit;mpi2" ${EV} --out ${CMAKE_CURRENT_BINARY_DIR}/ev_sph_plain
-            --absent SurfaceTension --absent SGSModel --present Gravity --present Viscosity --present PPESolve
-            --exit 3 -- -options_file ${OPTS}/scenes/lock_exchange.opts -options_file ${OPTS}/methods/sph.opts
-            -sph_dx 0.01 -max_steps 5)
+            --absent SurfaceTension --absent SGSModel --absent Diffusion --present Gravity --present Viscosity
+            --present PPESolve --exit 3 -- -options_file ${OPTS}/scenes/lock_exchange.opts -options_file
+            ${OPTS}/methods/sph.opts -sph_dx 0.01 -max_steps 5)
 dcflow_test(effects_listed_have_events_sph "unit;mpi2" ${EV} --out ${CMAKE_CURRENT_BINARY_DIR}/ev_sph_full
             --present SurfaceTension --present SGSModel --exit 3 -- -options_file
             ${OPTS}/scenes/lock_exchange_paper.opts -options_file ${OPTS}/methods/sph.opts -sph_dx 0.01
             -sph_sgs smagorinsky -max_steps 5)
+# The miscible lock exchange under -method sph registers its Diffusion event and no capillary one.
+dcflow_test(effects_listed_have_events_sph_miscible "unit;mpi2" ${EV} --out ${CMAKE_CURRENT_BINARY_DIR}/ev_sph_misc
+            --present Diffusion --present Gravity --present Viscosity --absent SurfaceTension --absent Curvature
+            --exit 3 -- -options_file ${OPTS}/scenes/lock_exchange_miscible.opts -options_file ${OPTS}/methods/sph.opts
+            -sph_dx 0.01 -max_steps 5)
 
 # --- stability: hard cases stay stable (issue 6) --------------------------------------------------------------------
 # Coarse grid at high Reynolds number (nu = 1e-7, 150 x 15) with and without the dynamic model, to t/t0 = 20: the

@@ -265,6 +265,65 @@ dcflow_test(verification_sph_static_droplet "verification;mpi2" ${DCFLOW_PYTHON}
             -options_file ${OPTS}/scenes/static_droplet.opts -options_file ${OPTS}/methods/sph.opts -sph_dx 0.025
             -output_every 0.1)
 
+# --- effect diffusion: miscible fluids, the particles' dense fraction c (src/sph/diffusion.cpp) -----------------
+# Two half-spaces at rest without gravity, dense for x < 0.1 m, in a closed 0.2 x 0.04 m box (8 rows of particles
+# at dx 5 mm, every one within the support of a side wall), kappa 1e-4 m^2/s, to t = 2 s (38 steps at the
+# diffusion limit 0.125 h^2 / kappa): c against the exact erfc((x - 0.1) / (2 sqrt(kappa t))) / 2 of two
+# half-spaces (Crank 1975, The Mathematics of Diffusion, eq. 2.14; the end walls 3.5 diffusion lengths away
+# change it by < 3e-7). Measured 2026-12-23: the largest difference 0.0012 (bound 0.004), the best-fitting kappa
+# 0.991 kappa, the dense volume sum c unchanged to 2.2e-16, the largest step weight 0.535 (c bounded below 1).
+# With the coefficient 2 kappa doubled: 0.083; halved: 0.086; x 1.1: 0.0105; without the walls' images (the first
+# rows beside a wall then diffuse along it at half the rate): 0.0130, best-fitting kappa 0.928. ~2 s.
+set(SPH_DIFF1D -options_file ${OPTS}/methods/sph.opts -scene diffusion_1d -domain_lx 0.2 -domain_ly 0.04
+    -bc_left wall -bc_right wall -bc_bottom wall -bc_top wall -effects diffusion -dense_rho 1012 -ambient_rho 998
+    -diffusion_kappa 1e-4 -dense_region 0,0,0.1,0.04 -sph_dx 0.005 -t_end 2 -output_every 0.5)
+dcflow_test(verification_sph_diffusion_erfc "verification;mpi2" ${DCFLOW_PYTHON}
+            ${CMAKE_CURRENT_SOURCE_DIR}/sph/check_diffusion.py ${DCFLOW} "${MPIRUN_STR}"
+            ${CMAKE_CURRENT_BINARY_DIR}/sph_diffusion_erfc -n 2 --step-x 0.1 --profile-tol 0.004 --mass-tol 1e-13
+            -- ${SPH_DIFF1D})
+# The dense mass of a moving, mixing current: the miscible lock exchange at kappa 1e-4 m^2/s (diffusion lengths of
+# several spacings), dx 1 cm, 2 ranks, to t = 3 s (191 steps, 78 migrations): sum c over the snapshots unchanged
+# to 1e-13 relative and c in [0, 1]. Measured 2026-12-23: 0 (to the last bit of the sum); with the pair's
+# coefficient taken as (1 + rho0_b / rho0_a) kappa, the form on the mass fraction, which is not antisymmetric in
+# the volume fraction: 5.2e-4. ~8 s.
+dcflow_test(verification_sph_diffusion_mass "verification;mpi2" ${DCFLOW_PYTHON}
+            ${CMAKE_CURRENT_SOURCE_DIR}/sph/check_diffusion.py ${DCFLOW} "${MPIRUN_STR}"
+            ${CMAKE_CURRENT_BINARY_DIR}/sph_diffusion_mass -n 2 --mass-tol 1e-13 -- -options_file
+            ${OPTS}/scenes/lock_exchange_miscible.opts -options_file ${OPTS}/methods/sph.opts -sph_dx 0.01
+            -diffusion_kappa 1e-4 -t_end 3 -output_every 0.5)
+# The miscible lock exchange as the scene gives it (kappa 1.5e-9 m^2/s) under methods/sph.opts at dx 1 cm against
+# the VOF-LES's miscible front on 200 x 20 cells (methods/les_coarse.opts), 2 ranks, to t = 8 s (t/t0 6.6): the
+# front's Froude number (fitted from t/t0 = 2) and its positions at the paper's t/t0 = 3.7 and 6.6 (Ghasemi et al.
+# 2010, Fig. 6) within 5 %. Measured 2026-12-23: Fr 0.4625 against 0.4608 (+0.37 %), the front +2.58 % and +1.08
+# %; to t = 12 s Fr 0.4542 against 0.4573 (-0.67 %). At dx 2 cm the ISPH's Fr is 11 % low and the test fails. The
+# diffusion length over the run, sqrt(kappa t) ~ 0.1 mm, is 1 % of a spacing: what mixes here is the LES's
+# scalar transport, and this checks the mixture's density, buoyancy and phase (front) end to end, not kappa.
+# ~45 s (the ISPH's 510 steps ~35 s).
+dcflow_test(verification_lock_exchange_miscible_sph_les "verification;mpi2" ${DCFLOW_PYTHON}
+            ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_front.py ${DCFLOW} "${MPIRUN_STR}"
+            ${CMAKE_CURRENT_BINARY_DIR}/miscible_sph_les -n 2 --at 3.7,6.6 --tol 0.05 --reference-opts
+            "-options_file ${OPTS}/scenes/lock_exchange_miscible.opts -options_file ${OPTS}/methods/les_coarse.opts -t_end 8"
+            -- -options_file ${OPTS}/scenes/lock_exchange_miscible.opts -options_file ${OPTS}/methods/sph.opts
+            -sph_dx 0.01 -t_end 8)
+# The dense fraction migrates with its particles and reaches the ghosts: 1 and 2 ranks agree (measured 2026-12-23:
+# front and dense mass identical, the kinetic energy 2.2e-9 apart over 127 steps), a restart on 2 ranks repeats
+# the unbroken run to the bit (c in the checkpoint; restarted at step 30 of 60, between two list builds) and
+# from 2 ranks to 1 to solver tolerance (c 3.2e-10 apart). kappa 1e-4 m^2/s, so that c changes.
+set(SPH_MISCIBLE -options_file ${OPTS}/scenes/lock_exchange_miscible.opts -options_file ${OPTS}/methods/sph.opts
+    -diffusion_kappa 1e-4)
+dcflow_test(mpi2_sph_miscible_ranks mpi2 ${DCTEST} ranks --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" --rtol 1e-6
+            --out ${CMAKE_CURRENT_BINARY_DIR}/sph_miscible_ranks -- ${SPH_MISCIBLE} -sph_dx 0.01 -t_end 2)
+dcflow_test(restart_sph_miscible_n2 "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}"
+            -n 2 --steps 30 --rtol 0 --out ${CMAKE_CURRENT_BINARY_DIR}/restart_sph_miscible -- ${SPH_MISCIBLE}
+            -sph_dx 0.02)
+dcflow_test(restart_sph_miscible_2to1 "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLOW} --mpiexec
+            "${MPIRUN_STR}" -n 2 --n2 1 --steps 30 --rtol 1e-6 --out ${CMAKE_CURRENT_BINARY_DIR}/restart_sph_miscible21
+            -- ${SPH_MISCIBLE} -sph_dx 0.02)
+cli_error(sph_diffusion_void 1 "option -sph_ambient void: effect diffusion mixes the dense fluid with the ambient"
+          ${SPH_MISCIBLE} -sph_dx 0.02 -sph_ambient void)
+cli_error(sph_diffusion_no_ambient 1 "option -ambient_rho 0: effect diffusion mixes the dense fluid" ${SPH_MISCIBLE}
+          -sph_dx 0.02 -ambient_rho 0)
+
 # --- parallel and restart --------------------------------------------------------------------------------------
 dcflow_test(mpi2_sph_ranks mpi2 ${DCTEST} ranks --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" --rtol 1e-6
             --out ${CMAKE_CURRENT_BINARY_DIR}/sph_ranks -- ${SPH_DAM} -sph_dx 0.004 -t_end 0.04)
