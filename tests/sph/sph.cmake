@@ -295,7 +295,9 @@ dcflow_test(verification_sph_diffusion_mass "verification;mpi2" ${DCFLOW_PYTHON}
 # the VOF-LES's miscible front on 200 x 20 cells (methods/les_coarse.opts), 2 ranks, to t = 8 s (t/t0 6.6): the
 # front's Froude number (fitted from t/t0 = 2) and its positions at the paper's t/t0 = 3.7 and 6.6 (Ghasemi et al.
 # 2010, Fig. 6) within 5 %. Measured 2026-12-23: Fr 0.4625 against 0.4608 (+0.37 %), the front +2.58 % and +1.08
-# %; to t = 12 s Fr 0.4542 against 0.4573 (-0.67 %). At dx 2 cm the ISPH's Fr is 11 % low and the test fails. The
+# %; to t = 12 s Fr 0.4542 against 0.4573 (-0.67 %; on 1 rank 0.4649, +1.7 %: the immiscible lock exchange's
+# Fr, too, parts by 1.4 % between 1 and 2 ranks over those 12 s, its fronts the same to 0.01 % up to t/t0 = 5 and
+# to 0.5 % at 6.6, round-off amplified by the current). At dx 2 cm the ISPH's Fr is 11 % low and the test fails. The
 # diffusion length over the run, sqrt(kappa t) ~ 0.1 mm, is 1 % of a spacing: what mixes here is the LES's
 # scalar transport, and this checks the mixture's density, buoyancy and phase (front) end to end, not kappa.
 # ~45 s (the ISPH's 510 steps ~35 s).
@@ -307,15 +309,16 @@ dcflow_test(verification_lock_exchange_miscible_sph_les "verification;mpi2" ${DC
             -sph_dx 0.01 -t_end 8)
 # The dense fraction migrates with its particles and reaches the ghosts: 1 and 2 ranks agree (measured 2026-12-23:
 # front and dense mass identical, the kinetic energy 2.2e-9 apart over 127 steps), a restart on 2 ranks repeats
-# the unbroken run to the bit (c in the checkpoint; restarted at step 30 of 60, between two list builds) and
-# from 2 ranks to 1 to solver tolerance (c 3.2e-10 apart). kappa 1e-4 m^2/s, so that c changes.
+# the unbroken run to the bit (c in the checkpoint; restarted at step 30 of 60, between two list builds; the run's
+# largest diffusion weight, summary.json, the whole run's) and from 2 ranks to 1 to solver tolerance (c 3.2e-10
+# apart). kappa 1e-4 m^2/s, so that c changes.
 set(SPH_MISCIBLE -options_file ${OPTS}/scenes/lock_exchange_miscible.opts -options_file ${OPTS}/methods/sph.opts
     -diffusion_kappa 1e-4)
 dcflow_test(mpi2_sph_miscible_ranks mpi2 ${DCTEST} ranks --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" --rtol 1e-6
             --out ${CMAKE_CURRENT_BINARY_DIR}/sph_miscible_ranks -- ${SPH_MISCIBLE} -sph_dx 0.01 -t_end 2)
 dcflow_test(restart_sph_miscible_n2 "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}"
-            -n 2 --steps 30 --rtol 0 --out ${CMAKE_CURRENT_BINARY_DIR}/restart_sph_miscible -- ${SPH_MISCIBLE}
-            -sph_dx 0.02)
+            -n 2 --steps 30 --rtol 0 --same sph_diffusion_weight_max --same-range 1e-3,1
+            --out ${CMAKE_CURRENT_BINARY_DIR}/restart_sph_miscible -- ${SPH_MISCIBLE} -sph_dx 0.02)
 dcflow_test(restart_sph_miscible_2to1 "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLOW} --mpiexec
             "${MPIRUN_STR}" -n 2 --n2 1 --steps 30 --rtol 1e-6 --out ${CMAKE_CURRENT_BINARY_DIR}/restart_sph_miscible21
             -- ${SPH_MISCIBLE} -sph_dx 0.02)
