@@ -338,8 +338,9 @@ def cmd_run(a):
     ok(max(n, 1))
 
 
-def pairs(f, g):
-    """The datasets of two HDF5 files, side by side; a group holding particles ("id") is compared by id."""
+def pairs(f, g, skip=()):
+    """The datasets of two HDF5 files, side by side; a group holding particles ("id") is compared by id; the
+    groups named in skip are left out."""
     import numpy as np
     out = []
     def walk(a, b, prefix):
@@ -354,7 +355,8 @@ def pairs(f, g):
             if k not in b:
                 fail(f"{prefix}/{k} missing in the restarted checkpoint")
             if hasattr(a[k], "keys"):
-                walk(a[k], b[k], prefix + "/" + k)
+                if k not in skip:
+                    walk(a[k], b[k], prefix + "/" + k)
                 continue
             x, y = np.asarray(a[k]).ravel(), np.asarray(b[k]).ravel()
             if order is not None:
@@ -384,7 +386,10 @@ def cmd_restart(a):
     with h5py.File(os.path.join(full, "checkpoint.h5"), "r") as f, h5py.File(ck, "r") as g:
         if int(f.attrs["step"]) != int(g.attrs["step"]):
             fail(f"steps differ: {f.attrs['step']} vs {g.attrs['step']}")
-        for name, x, y in pairs(f, g):
+        # /sph_ppe, the ISPH's kept preconditioner's matrix, is numbered by the writing run's ranks: on another
+        # rank count the same rows come in another order (the state it leads to is compared).
+        skip = ("sph_ppe",) if a.n2 and a.n2 != a.n else ()
+        for name, x, y in pairs(f, g, skip):
             if name.endswith("rank_count") and a.n2 and a.n2 != a.n:
                 continue  # how the particles were shared among the ranks: not state
             d = float(np.max(np.abs(x - y)))

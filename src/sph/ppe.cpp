@@ -1,9 +1,12 @@
 #include "sph/ppe.hpp"
+#include <petscviewerhdf5.h>
 #include "common/finite.hpp"
 #include "common/log.hpp"
 #include "common/options.hpp"
 #include <algorithm>
 #include <cmath>
+#include <tuple>
+#include <vector>
 
 namespace dcflow::sph {
 
@@ -30,6 +33,7 @@ PetscErrorCode Ppe::Destroy() {
   PetscFunctionBeginUser;
   PetscCall(KSPDestroy(&ksp_));
   PetscCall(MatDestroy(&A_));
+  PetscCall(MatDestroy(&Apc_));
   PetscCall(VecDestroy(&b_));
   PetscCall(VecDestroy(&x_));
   PetscCall(VecDestroy(&w_));
@@ -42,6 +46,7 @@ PetscErrorCode Ppe::SetFromOptions() {
   PetscCall(OptionCheckInt("-sph_explicit_max_it"));
   PetscCall(OptionCheckReal("-sph_explicit_rtol"));
   PetscCall(OptionCheckReal("-sph_explicit_omega"));
+  PetscCall(OptionCheckReal("-sph_ppe_reuse_growth"));
   PetscOptionsBegin(PETSC_COMM_WORLD, NULL, "ISPH pressure Poisson equation", "SPH");
   PetscCall(
       PetscOptionsEList("-sph_ppe",
@@ -49,6 +54,17 @@ PetscErrorCode Ppe::SetFromOptions() {
                         "needs a few iterations where Jacobi needs hundreds), explicit (the paper's "
                         "Farahani iteration, eq. 7)",
                         "", ppe_names, 2, ppe_names[t], &t, NULL));
+  PetscCall(PetscOptionsBool("-sph_ppe_reuse_pc",
+                             "Assembled PPE: keep the preconditioner from one step to the next while the "
+                             "particles keep their numbering (between two neighbour-list builds) and its "
+                             "iterations stay low; a solve that fails with it is retried with a new one "
+                             "(off by default: the front moves with it by as much as with the solver's "
+                             "tolerance; bench/README.md)",
+                             "", reuse_pc, &reuse_pc, NULL));
+  PetscCall(PetscOptionsReal("-sph_ppe_reuse_growth",
+                             "Assembled PPE: build a new preconditioner when the iterations exceed this "
+                             "factor times (plus 2) its count when built",
+                             "", reuse_growth, &reuse_growth, NULL));
   PetscCall(PetscOptionsInt("-sph_explicit_max_it", "Explicit PPE: most sweeps per step", "", max_it, &max_it,
                             NULL));
   PetscCall(PetscOptionsReal("-sph_explicit_rtol", "Explicit PPE: relative residual that ends the sweeps", "",
@@ -62,6 +78,7 @@ PetscErrorCode Ppe::SetFromOptions() {
   type = (Type)t;
   DcCheckInput(max_it >= 1, "option -sph_explicit_max_it: %d must be >= 1", (int)max_it);
   PetscCall(OptionRequirePositive("-sph_explicit_rtol", rtol));
+  DcCheckInput(reuse_growth >= 1, "option -sph_ppe_reuse_growth: %.6g must be >= 1", reuse_growth);
   DcCheckInput(omega > 0 && omega < 2, "option -sph_explicit_omega: %.6g must be in (0, 2)", omega);
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -171,12 +188,20 @@ PetscErrorCode Ppe::Solve(const Particles &P, const PpeSystem &s, std::vector<do
     PetscFunctionReturn(PETSC_SUCCESS);
   }
   PetscCall(Assemble(P, s));
-  PetscScalar *b, *x;
+  // The right-hand side, and the initial guess: the last pressure (the Dirichlet rows' given values).
+  auto guess = [&]() -> PetscErrorCode {
+    PetscScalar *x;
+    PetscFunctionBeginUser;
+    PetscCall(VecGetArray(x_, &x));
+    for (PetscInt a = 0; a < P.n_own; ++a) x[a] = s.dirichlet[a] ? s.fixed[a] : p[a];
+    PetscCall(VecRestoreArray(x_, &x));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  };
+  PetscScalar *b;
   PetscCall(VecGetArray(b_, &b));
-  PetscCall(VecGetArray(x_, &x));
-  for (PetscInt a = 0; a < P.n_own; ++a) b[a] = s.rhs[a], x[a] = s.dirichlet[a] ? s.fixed[a] : p[a];
-  PetscCall(VecRestoreArray(x_, &x));
+  for (PetscInt a = 0; a < P.n_own; ++a) b[a] = s.rhs[a];
   PetscCall(VecRestoreArray(b_, &b));
+  PetscCall(guess());
   if (s.singular) {
     MatNullSpace ns;
     PetscCall(MatGetNullSpace(A_, &ns));
@@ -199,11 +224,29 @@ PetscErrorCode Ppe::Solve(const Particles &P, const PpeSystem &s, std::vector<do
     PetscCall(PpeKspCreate(P.comm, &ksp_));
   }
   ksp_rows_ = P.n_own;
-  PetscCall(KSPSetOperators(ksp_, A_, A_));
-  PetscCall(KSPSolve(ksp_, b_, x_));
+  // A migration renumbers the rows: a preconditioner from before it would precondition another matrix.
+  if (any || P.migrations != pc_migrations_) rebuild_next_ = true;
+  for (int attempt = 0;; ++attempt) {
+    const bool reuse = reuse_pc && have_pc_ && !rebuild_next_ && attempt == 0;
+    if (attempt > 0) PetscCall(guess());
+    PetscCall(KSPSetOperators(ksp_, A_, A_));
+    PetscCall(KSPSetReusePreconditioner(ksp_, reuse ? PETSC_TRUE : PETSC_FALSE));
+    PetscCall(KSPSolve(ksp_, b_, x_));
+    PetscCall(KSPGetIterationNumber(ksp_, its));
+    PetscCall(KSPGetConvergedReason(ksp_, &reason));
+    rebuilt = !reuse;
+    if (!reuse) {
+      have_pc_ = true, rebuild_next_ = false, base_its_ = *its, pc_migrations_ = P.migrations, ++pc_builds;
+      PetscCall(MatDestroy(&Apc_));
+      if (reuse_pc) { // kept for a checkpoint
+        PetscCall(PetscObjectReference((PetscObject)A_));
+        Apc_ = A_;
+      }
+    } else if (*its > reuse_growth * base_its_ + 2)
+      rebuild_next_ = true;
+    if (reason >= 0 || !reuse) break;
+  }
   PetscCall(PetscLogEventEnd(ev_solve_, 0, 0, 0, 0));
-  PetscCall(KSPGetIterationNumber(ksp_, its));
-  PetscCall(KSPGetConvergedReason(ksp_, &reason));
   PetscReal rnorm;
   PetscCall(KSPGetResidualNorm(ksp_, &rnorm));
   PetscReal bnorm;
@@ -224,6 +267,108 @@ PetscErrorCode Ppe::Solve(const Particles &P, const PpeSystem &s, std::vector<do
   for (PetscInt a = 0; a < P.n_own; ++a) p[a] = xr[a];
   PetscCall(VecRestoreArrayRead(x_, &xr));
   PetscCall(P.Refresh(p));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode Ppe::Checkpoint(PetscViewer h5) const {
+  PetscFunctionBeginUser;
+  const PetscInt kept = type == Assembled && reuse_pc && have_pc_ && !rebuild_next_ && Apc_ ? 1 : 0;
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_ppe_pc_kept", PETSC_INT, &kept));
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_ppe_pc_builds", PETSC_INT, &pc_builds));
+  if (!kept) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_ppe_pc_base_its", PETSC_INT, &base_its_));
+  // Its rows in CSR with global column numbers (the rows' numbering is the particles', which the restart on
+  // the same rank count takes back as it was).
+  MPI_Comm comm;
+  PetscCall(PetscObjectGetComm((PetscObject)Apc_, &comm));
+  PetscInt r0, r1;
+  PetscCall(MatGetOwnershipRange(Apc_, &r0, &r1));
+  std::vector<double> len, cols, vals;
+  for (PetscInt r = r0; r < r1; ++r) {
+    PetscInt nc;
+    const PetscInt *c;
+    const PetscScalar *v;
+    PetscCall(MatGetRow(Apc_, r, &nc, &c, &v));
+    len.push_back((double)nc);
+    for (PetscInt k = 0; k < nc; ++k) cols.push_back((double)c[k]), vals.push_back(v[k]);
+    PetscCall(MatRestoreRow(Apc_, r, &nc, &c, &v));
+  }
+  double nnz = (double)cols.size();
+  PetscCall(PetscViewerHDF5PushGroup(h5, "/sph_ppe"));
+  for (auto [name, data, n] :
+       {std::tuple{"rowlen", len.data(), (PetscInt)len.size()},
+        std::tuple{"cols", cols.data(), (PetscInt)cols.size()},
+        std::tuple{"vals", vals.data(), (PetscInt)vals.size()}, std::tuple{"rank_nnz", &nnz, (PetscInt)1}}) {
+    Vec w;
+    PetscCall(VecCreateMPIWithArray(comm, 1, n, PETSC_DECIDE, data, &w));
+    PetscCall(PetscObjectSetName((PetscObject)w, name));
+    PetscCall(VecView(w, h5));
+    PetscCall(VecDestroy(&w));
+  }
+  PetscCall(PetscViewerHDF5PopGroup(h5));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode Ppe::Restart(PetscViewer h5, const Particles &P) {
+  PetscFunctionBeginUser;
+  PetscBool has;
+  PetscCall(PetscViewerHDF5HasAttribute(h5, "/", "sph_ppe_pc_kept", &has));
+  PetscInt kept = 0;
+  if (has) {
+    PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "sph_ppe_pc_kept", PETSC_INT, NULL, &kept));
+    PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "sph_ppe_pc_builds", PETSC_INT, NULL, &pc_builds));
+  }
+  if (!kept || type != Assembled || !reuse_pc) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "sph_ppe_pc_base_its", PETSC_INT, NULL, &base_its_));
+  // Each rank reads its own slice: its rows, then its entries (their count from rank_nnz).
+  auto load = [&](const char *name, PetscInt n, std::vector<double> *out) -> PetscErrorCode {
+    Vec w;
+    PetscFunctionBeginUser;
+    PetscCall(VecCreate(P.comm, &w));
+    PetscCall(VecSetSizes(w, n, PETSC_DETERMINE));
+    PetscCall(PetscObjectSetName((PetscObject)w, name));
+    PetscCall(VecLoad(w, h5));
+    const PetscScalar *a;
+    PetscCall(VecGetArrayRead(w, &a));
+    out->assign(a, a + n);
+    PetscCall(VecRestoreArrayRead(w, &a));
+    PetscCall(VecDestroy(&w));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  };
+  std::vector<double> nnz, len, cols, vals;
+  PetscCall(PetscViewerHDF5PushGroup(h5, "/sph_ppe"));
+  PetscCall(load("rank_nnz", 1, &nnz));
+  PetscCall(load("rowlen", P.n_own, &len));
+  PetscCall(load("cols", (PetscInt)nnz[0], &cols));
+  PetscCall(load("vals", (PetscInt)nnz[0], &vals));
+  PetscCall(PetscViewerHDF5PopGroup(h5));
+  const PetscInt n = P.n_own, r0 = P.row_offset;
+  std::vector<PetscInt> dnz(n, 0), onz(n, 0), c;
+  for (PetscInt a = 0, k = 0; a < n; ++a)
+    for (PetscInt e = 0; e < (PetscInt)len[a]; ++e, ++k) {
+      const PetscInt col = (PetscInt)cols[k];
+      ++(col >= r0 && col < r0 + n ? dnz[a] : onz[a]);
+    }
+  PetscCall(MatDestroy(&Apc_));
+  PetscCall(MatCreate(P.comm, &Apc_));
+  PetscCall(MatSetSizes(Apc_, n, n, PETSC_DETERMINE, PETSC_DETERMINE));
+  PetscCall(MatSetType(Apc_, MATAIJ));
+  PetscCall(MatSeqAIJSetPreallocation(Apc_, 0, dnz.data()));
+  PetscCall(MatMPIAIJSetPreallocation(Apc_, 0, dnz.data(), 0, onz.data()));
+  for (PetscInt a = 0, k = 0; a < n; ++a) {
+    const PetscInt row = r0 + a, m = (PetscInt)len[a];
+    c.resize(m);
+    for (PetscInt e = 0; e < m; ++e) c[e] = (PetscInt)cols[k + e];
+    PetscCall(MatSetValues(Apc_, 1, &row, m, c.data(), vals.data() + k, INSERT_VALUES));
+    k += m;
+  }
+  PetscCall(MatAssemblyBegin(Apc_, MAT_FINAL_ASSEMBLY));
+  PetscCall(MatAssemblyEnd(Apc_, MAT_FINAL_ASSEMBLY));
+  PetscCall(KSPDestroy(&ksp_));
+  PetscCall(PpeKspCreate(P.comm, &ksp_));
+  PetscCall(KSPSetOperators(ksp_, Apc_, Apc_));
+  PetscCall(KSPSetUp(ksp_));
+  ksp_rows_ = n, have_pc_ = true, rebuild_next_ = false, pc_migrations_ = P.migrations;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

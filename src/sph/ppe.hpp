@@ -64,6 +64,16 @@ public:
   PetscInt max_it = 2000;
   double rtol = 1e-6, omega = 1.0;
   PetscBool monitor = PETSC_FALSE;
+  // Assembled PPE: the preconditioner kept from one step to the next (-sph_ppe_reuse_pc) while the particles
+  // keep their rows and its iterations stay within -sph_ppe_reuse_growth of its count when built.
+  PetscBool reuse_pc = PETSC_FALSE;
+  double reuse_growth = 1.5;
+  PetscInt pc_builds = 0;
+  bool rebuilt = false; // the last solve built its preconditioner
+  // The matrix the kept preconditioner was built from, in a checkpoint; a restart on the rank count that
+  // wrote it builds the same preconditioner from it, so that it repeats the unbroken run to the bit.
+  PetscErrorCode Checkpoint(PetscViewer h5) const;
+  PetscErrorCode Restart(PetscViewer h5, const Particles &P);
   // Explicit PPE: steps whose sweeps stopped at -sph_explicit_max_it above -sph_explicit_rtol, and the
   // largest relative residual left (reported in summary.json).
   PetscInt capped = 0;
@@ -75,6 +85,9 @@ private:
   Mat A_ = nullptr;
   Vec b_ = nullptr, x_ = nullptr, w_ = nullptr; // w_: work (the finite check)
   PetscInt ksp_rows_ = -1;
+  bool have_pc_ = false, rebuild_next_ = true;
+  Mat Apc_ = nullptr;                          // the matrix of the preconditioner's build
+  PetscInt base_its_ = 0, pc_migrations_ = -1; // the build's iterations and the particles' numbering then
   PetscLogEvent ev_asm_ = 0, ev_solve_ = 0;
   PetscErrorCode Assemble(const Particles &P, const PpeSystem &s);
   PetscErrorCode SolveExplicit(const Particles &P, const PpeSystem &s, std::vector<double> &p, PetscInt *its,

@@ -245,6 +245,8 @@ PetscErrorCode Pressure::Solve(SphState &s, double dt, PetscInt *its, double *re
 
 void Pressure::Describe(Json *j) const {
   j->Str("sph_ppe", ppe.TypeName());
+  if (ppe.type == Ppe::Assembled)
+    j->Str("sph_ppe_reuse_pc", ppe.reuse_pc ? "on" : "off").Int("sph_ppe_pc_builds", ppe.pc_builds);
   if (ppe.type == Ppe::Explicit)
     j->Num("sph_explicit_capped_steps", ppe.capped).Num("sph_explicit_worst_residual", ppe.capped_residual);
   j->Str("sph_laplacian_correction", lapcorr ? "on" : "off")

@@ -687,6 +687,7 @@ PetscErrorCode SphMethod::Diagnose(Diagnostics *d) {
               {"in_wall", sum[2]},
               {"nbr_rebuilds", (PetscReal)search_.rebuilds},
               {"ppe_residual", ppe_res_},
+              {"ppe_pc_rebuilt", pressure_.ppe.rebuilt ? 1.0 : 0.0},
               {"nn_min", gext[0]},
               {"nn_p01", p01},
               {"nn_p99", p99},
@@ -790,6 +791,7 @@ PetscErrorCode SphMethod::Checkpoint(PetscViewer h5) {
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_wall_crossings", PETSC_INT, &crossings_));
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_density_contrast", PETSC_REAL, &contrast_));
   for (const auto &e : effects_) PetscCall(e->Checkpoint(h5));
+  PetscCall(pressure_.ppe.Checkpoint(h5));
   // The run's counters (summary.json), so that a restarted run reports the whole run's.
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_skin_exceeded", PETSC_INT, &skin_exceeded_));
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "sph_nbr_missed", PETSC_INT, &search_.missed));
@@ -917,6 +919,7 @@ PetscErrorCode SphMethod::Restart(PetscViewer h5) {
     search_.rebuilds = builds;
     PetscCall(
         PetscViewerHDF5ReadAttribute(h5, "/", "sph_since_build", PETSC_INT, NULL, &search_.since_build));
+    PetscCall(pressure_.ppe.Restart(h5, s_.P)); // the kept preconditioner, rebuilt from its matrix
     PetscFunctionReturn(PETSC_SUCCESS);
   }
   // Another rank count: each rank keeps what lies in its columns of cells and the particles are

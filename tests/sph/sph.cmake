@@ -361,6 +361,11 @@ dcflow_test(mpi2_sph_ppe_icc mpi2 ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${
 # step too.
 dcflow_test(restart_sph_n2 "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 2
             --steps 30 --rtol 0 --out ${CMAKE_CURRENT_BINARY_DIR}/restart_sph -- ${SPH_DAM} -sph_dx 0.004)
+# With the preconditioner kept between steps (-sph_ppe_reuse_pc): the checkpoint carries the matrix it was built
+# from, and the restart builds the same one from it.
+dcflow_test(restart_sph_pc_reuse_n2 "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}"
+            -n 2 --steps 30 --rtol 0 --out ${CMAKE_CURRENT_BINARY_DIR}/restart_sph_pc_reuse -- ${SPH_DAM} -sph_dx 0.004
+            -sph_ppe_reuse_pc)
 dcflow_test(restart_sph_every_step_n2 "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLOW} --mpiexec
             "${MPIRUN_STR}" -n 2 --steps 30 --rtol 0 --out ${CMAKE_CURRENT_BINARY_DIR}/restart_sph_every -- ${SPH_DAM}
             -sph_dx 0.004 -sph_search_every 1)
