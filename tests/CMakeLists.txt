@@ -38,6 +38,11 @@ dcflow_test(unit_sph_kernel unit ${MPIRUN} -n 1 $<TARGET_FILE:test_sph_kernel>)
 dcflow_test(unit_sph_wall_function unit ${MPIRUN} -n 1 $<TARGET_FILE:test_sph_wall_function>)
 dcflow_test(unit_finite_n1 unit ${MPIRUN} -n 1 $<TARGET_FILE:test_finite>)
 dcflow_test(unit_finite_n2 "unit;mpi2" ${MPIRUN} -n 2 $<TARGET_FILE:test_finite>)
+# A PETSc error on rank 0 only while rank 1 waits in a collective: rank 0 gives up after its patience (2 s here)
+# with one line and MPI_Abort, and no rank hangs.
+dcflow_test(unit_finite_stuck_n2 "unit;mpi2" ${MPIRUN} -n 2 $<TARGET_FILE:test_finite> -stuck)
+set_tests_properties(unit_finite_stuck_n2 PROPERTIES TIMEOUT 60 PASS_REGULAR_EXPRESSION
+                     "dcflow: error: test: PETSc error on rank 0: rank 0 gave up; the other ranks did not leave")
 dcflow_test(unit_sph_halo_n1 unit ${MPIRUN} -n 1 $<TARGET_FILE:test_sph_halo>)
 dcflow_test(unit_sph_halo_n2 "unit;mpi2" ${MPIRUN} -n 2 $<TARGET_FILE:test_sph_halo>)
 foreach(n 1 2)
@@ -383,6 +388,29 @@ endforeach()
 # Every PC type this PETSc registers and ten Krylov methods, on a small case per method (about a minute).
 dcflow_test(cli_solver_walk cli ${DCFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/solver_walk.py ${DCFLOW}
             "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/solver_walk -n 1 --timeout 60)
+dcflow_test(cli_solver_walk_n2 "cli;mpi2" ${DCFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/solver_walk.py ${DCFLOW}
+            "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/solver_walk_n2 -n 2 --timeout 90)
+# A PETSc error raised inside a solve (common/finite.cpp SolveCatching) ends the run cleanly on 2 ranks: one
+# line naming the solve and the solver in force, the last good state written, exit 2 for a failure on the way.
+foreach(m les sph)
+  set(o ${LOCK})
+  if(m STREQUAL "sph")
+    set(o ${SPH_LOCK})
+  endif()
+  dcflow_test(cli_ppe_solve_error_${m} "cli;mpi2" ${DCTEST} error --code 2 --match
+              "^dcflow: error: pressure solve \\(ppe_\\): PETSc failed solving with option -ppe_pc_type hypre \\(with -ppe_ksp_type cg\\): KSPSolve has not converged, reason DIVERGED_ITS at step 1, t = 0 s \\(all ranks\\). last good state written"
+              --out ${CMAKE_CURRENT_BINARY_DIR}/ppe_solve_error_${m} -- ${MPIRUN} -n 2 ${DCFLOW} ${o}
+              -ppe_ksp_error_if_not_converged -ppe_ksp_max_it 2 -output_dir ${CMAKE_CURRENT_BINARY_DIR}/ppe_solve_error_${m})
+endforeach()
+dcflow_test(cli_mom_solve_error "cli;mpi2" ${DCTEST} error --code 2 --match
+            "^dcflow: error: momentum solve \\(mom_, u\\): PETSc failed solving with option -mom_pc_type bjacobi .*DIVERGED_ITS at step .*last good state written"
+            --out ${CMAKE_CURRENT_BINARY_DIR}/mom_solve_error -- ${MPIRUN} -n 2 ${DCFLOW} ${LOCK} -les_viscous implicit
+            -mom_ksp_error_if_not_converged -mom_ksp_max_it 1 -mom_ksp_rtol 1e-30
+            -output_dir ${CMAKE_CURRENT_BINARY_DIR}/mom_solve_error)
+# KSP type none is preonly under another name: it takes no initial guess either.
+dcflow_test(cli_ppe_ksp_none cli ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 1 --exit 3
+            --out ${CMAKE_CURRENT_BINARY_DIR}/ppe_ksp_none --expect steps=2,2 -- ${LOCK} -ppe_ksp_type none
+            -ppe_pc_type lu -max_steps 2)
 # Geometric multigrid on the LES pressure grid (src/les/ppe_multigrid.cpp): the issue's segfaulting options on 1
 # and 2 ranks, and the dam break's 1000:1 jump with the default levels (measured 2026-12-23: 6-7 CG iterations a
 # step at 200 x 20 and 160 x 60, against 88 with one level).

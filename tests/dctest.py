@@ -42,6 +42,14 @@ def ok(n=1):
     sys.exit(0)
 
 
+def finish(bad, total):
+    """A check script's end: a FAIL line for each of bad (what failed), the counts of total checks, exit 1 if any."""
+    for b in bad:
+        print("FAIL: " + b)
+    print(f"{total - len(bad)} passed, {len(bad)} failed")
+    sys.exit(1 if bad else 0)
+
+
 def check_parser(doc):
     """The arguments every check script starts with: DCFLOW "MPIEXEC" OUTDIR -n N; add its own, then
     check_args()."""

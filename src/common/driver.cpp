@@ -1,5 +1,6 @@
 #include "common/driver.hpp"
 #include "common/columns.hpp"
+#include "common/finite.hpp"
 #include "common/log.hpp"
 #include "common/method.hpp"
 #include "common/options.hpp"
@@ -521,7 +522,8 @@ PetscErrorCode Run::Stop(int code, const std::string &msg_in, int *exit_code) {
     PetscCall(PetscPrintf(comm_, "dcflow: %s\n", msg.c_str()));
   else
     PetscCall(PetscFPrintf(comm_, stderr, "dcflow: %s%s\n",
-                           code == EXIT_NUMERICS || code == EXIT_IO ? "error: " : "", msg.c_str()));
+                           code == EXIT_INPUT || code == EXIT_NUMERICS || code == EXIT_IO ? "error: " : "",
+                           msg.c_str()));
   *exit_code = code;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -850,7 +852,8 @@ PetscErrorCode Run::Main(int *exit_code) {
     }
     PetscCall(PetscLogStagePop());
     if (!res.ok) {
-      PetscCall(Fail(EXIT_NUMERICS, res.what, exit_code));
+      // A solver the options chose that PETSc cannot run here ends as bad input, anything else as numerics.
+      PetscCall(Fail(SolveErrorIsInput() ? EXIT_INPUT : EXIT_NUMERICS, res.what, exit_code));
       PetscFunctionReturn(PETSC_SUCCESS);
     }
     t_ += dt, dt_ = dt, ++step_, ++steps_this_run, ppe_its_ = res.ppe_iterations, cfl_ = res.cfl;

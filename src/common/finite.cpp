@@ -1,5 +1,10 @@
 #include "common/finite.hpp"
+#include "common/options.hpp"
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <map>
+#include <unistd.h>
 
 namespace dcflow {
 
@@ -38,6 +43,121 @@ PetscErrorCode SolveCheckFinite(const char *solve, Mat A, Vec b, Vec x, Vec work
   if (what->empty()) PetscCall(VecCheckFinite(x, "initial guess", what));
   if (!what->empty()) *what = std::string(solve) + ": " + *what + " before the solve; the step is not taken";
   PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+namespace {
+
+// The first error PETSc raises while the handler is pushed; the error still propagates (as a return code).
+struct Caught {
+  PetscErrorCode code = 0;
+  std::string message;
+};
+
+PetscErrorCode CatchFirst(MPI_Comm, int, const char *, const char *, PetscErrorCode n, PetscErrorType p,
+                          const char *mess, void *ctx) {
+  auto *c = static_cast<Caught *>(ctx);
+  if (p == PETSC_ERROR_INITIAL && !c->code) c->code = n, c->message = mess ? mess : "";
+  return n;
+}
+
+// A duplicate of comm for the agreement after a caught error, made once per communicator (collectively, the
+// first time every rank gets here).
+MPI_Comm Private(MPI_Comm comm) {
+  static std::map<MPI_Comm, MPI_Comm> dups;
+  auto it = dups.find(comm);
+  if (it != dups.end()) return it->second;
+  MPI_Comm d;
+  MPI_Comm_dup(comm, &d);
+  return dups[comm] = d;
+}
+
+bool g_solve_error_input = false;
+
+} // namespace
+
+PetscErrorCode CallCatching(MPI_Comm comm, const char *context, const std::function<PetscErrorCode()> &call,
+                            PetscErrorCode *code, std::string *message, double patience) {
+  MPI_Comm priv = Private(comm);
+  PetscMPIInt rank, size, root;
+  Caught caught;
+  PetscFunctionBeginUser;
+  PetscCallMPI(MPI_Comm_rank(priv, &rank));
+  PetscCallMPI(MPI_Comm_size(priv, &size));
+  PetscCall(PetscPushErrorHandler(CatchFirst, &caught));
+  PetscErrorCode ierr = call();
+  PetscCall(PetscPopErrorHandler());
+  if (ierr && !caught.code) caught.code = ierr;
+  for (char &c : caught.message)
+    if (c == '\n') c = ' ';
+  std::string folded;
+  for (char c : caught.message)
+    if (c != ' ' || (!folded.empty() && folded.back() != ' ')) folded += c;
+  while (!folded.empty() && folded.back() == ' ') folded.pop_back();
+  PetscMPIInt mine = caught.code ? rank : size;
+  MPI_Request req;
+  PetscCallMPI(MPI_Iallreduce(&mine, &root, 1, MPI_INT, MPI_MIN, priv, &req));
+  if (caught.code) {
+    const double t0 = MPI_Wtime();
+    for (int done = 0;;) {
+      PetscCallMPI(MPI_Test(&req, &done, MPI_STATUS_IGNORE));
+      if (done) break;
+      if (MPI_Wtime() - t0 > patience) {
+        std::fprintf(stderr,
+                     "dcflow: error: %s: PETSc error on rank %d: %s; the other ranks did not leave the call "
+                     "within %.0f s (an error on some ranks only): aborting\n",
+                     context, (int)rank, folded.c_str(), patience);
+        std::fflush(stderr);
+        MPI_Abort(MPI_COMM_WORLD, 2);
+      }
+      usleep(1000);
+    }
+  } else
+    PetscCallMPI(MPI_Wait(&req, MPI_STATUS_IGNORE));
+  *code = 0, message->clear();
+  if (root == size) PetscFunctionReturn(PETSC_SUCCESS);
+  char msg[1024] = "";
+  PetscMPIInt c = caught.code;
+  if (rank == root) PetscCall(PetscStrncpy(msg, folded.c_str(), sizeof msg));
+  PetscCallMPI(MPI_Bcast(msg, sizeof msg, MPI_CHAR, root, priv));
+  PetscCallMPI(MPI_Bcast(&c, 1, MPI_INT, root, priv));
+  *code = c, *message = msg;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode SolveCatching(const char *solve, KSP ksp, Vec b, Vec x, std::string *what) {
+  PetscErrorCode code;
+  std::string msg, in_force;
+  PetscFunctionBeginUser;
+  PetscCall(CallCatching(
+      PetscObjectComm((PetscObject)ksp), solve, [&] { return KSPSolve(ksp, b, x); }, &code, &msg));
+  what->clear();
+  if (!code) PetscFunctionReturn(PETSC_SUCCESS);
+  // The classes that say the options asked for something this solver cannot do; a corrupt object or a bad
+  // pointer (PETSC_ERR_ARG_CORRUPT, _BADPTR) says PETSc or dcflow went wrong, as every other class does.
+  static const PetscErrorCode input[] = {PETSC_ERR_SUP,
+                                         PETSC_ERR_ARG_SIZ,
+                                         PETSC_ERR_ARG_IDN,
+                                         PETSC_ERR_ARG_WRONG,
+                                         PETSC_ERR_ARG_OUTOFRANGE,
+                                         PETSC_ERR_ARG_NOTSAMETYPE,
+                                         PETSC_ERR_ARG_NOTSAMECOMM,
+                                         PETSC_ERR_ARG_WRONGSTATE,
+                                         PETSC_ERR_ARG_TYPENOTSET,
+                                         PETSC_ERR_ARG_INCOMP,
+                                         PETSC_ERR_ARG_NULL,
+                                         PETSC_ERR_ARG_UNKNOWN_TYPE,
+                                         PETSC_ERR_USER,
+                                         PETSC_ERR_USER_INPUT};
+  g_solve_error_input = std::find(std::begin(input), std::end(input), code) != std::end(input);
+  PetscCall(SolverInForce(ksp, &in_force));
+  *what = std::string(solve) + ": PETSc " +
+          (g_solve_error_input ? "cannot solve with " : "failed solving with ") + in_force + ": " +
+          (msg.empty() ? "(no message)" : msg);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+bool SolveErrorIsInput() {
+  return g_solve_error_input;
 }
 
 } // namespace dcflow

@@ -1,4 +1,5 @@
 #include "common/options.hpp"
+#include "common/finite.hpp"
 #include <petsc/private/kspimpl.h> // the table of norms a KSP type supports: PETSc 3.18 has no public query
 #include <petscksp.h>
 #include <algorithm>
@@ -276,21 +277,6 @@ PetscErrorCode OptionsAll(std::vector<std::pair<std::string, std::string>> *pair
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-namespace {
-
-// The first error PETSc raises while the handler is pushed; the error still propagates (as a return code).
-struct CaughtError {
-  PetscErrorCode code = 0;
-  std::string message;
-};
-
-PetscErrorCode CatchError(MPI_Comm, int, const char *, const char *, PetscErrorCode n, PetscErrorType p,
-                          const char *mess, void *ctx) {
-  auto *c = static_cast<CaughtError *>(ctx);
-  if (p == PETSC_ERROR_INITIAL && !c->code) c->code = n, c->message = mess ? mess : "";
-  return n;
-}
-
 // "option -ppe_pc_type X (with -ppe_ksp_type Y)": the option the user set first, the other in force.
 PetscErrorCode SolverInForce(KSP ksp, std::string *what) {
   const char *prefix, *kt, *pt;
@@ -316,14 +302,12 @@ PetscErrorCode SolverInForce(KSP ksp, std::string *what) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-} // namespace
-
 PetscErrorCode SolverSetUp(KSP ksp, bool grid) {
   // A dense SVD costs O(n^3) per set-up: ~1700 unknowns (the ISPH lock exchange at -sph_dx 0.02) took 14 s
   // a set-up on this machine, 320 unknowns well under a second.
   const PetscInt svd_max = 1000;
   MPI_Comm comm = PetscObjectComm((PetscObject)ksp);
-  PetscMPIInt rank, size, root;
+  PetscMPIInt size;
   PC pc;
   Mat P;
   PetscInt n;
@@ -339,7 +323,6 @@ PetscErrorCode SolverSetUp(KSP ksp, bool grid) {
   PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCMG, &mg));
   PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCSVD, &svd));
   PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCMPI, &server));
-  PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCallMPI(MPI_Comm_size(comm, &size));
   // PCMPI hands a sequential program's solves to the other ranks; on more than one it waits for a server that
   // is never started (a hang on 2 ranks).
@@ -376,35 +359,33 @@ PetscErrorCode SolverSetUp(KSP ksp, bool grid) {
   PetscCall(VecDuplicate(x, &zero));
   PetscCall(VecSet(x, 1.0));
   PetscCall(VecSet(zero, 0.0));
-  CaughtError caught;
-  PetscCall(PetscPushErrorHandler(CatchError, &caught));
-  PetscErrorCode ierr = KSPSetUp(ksp);
-  if (!ierr) ierr = KSPSetUpOnBlocks(ksp);
-  if (!ierr) ierr = PCApply(pc, x, y);
-  if (!ierr) {
-    // A solve of A y = 0 from y = 0 with PETSc's printing discarded: PETSc reads its solve-time options
-    // (-ksp_converged_reason, -ksp_view_*, ...) now, before the driver's unused-option check, and the run's
-    // output shows only its real solves.
-    auto print = PetscVFPrintf;
-    PetscVFPrintf = DiscardPrintf;
-    ierr = VecSet(y, 0.0);
-    if (!ierr) ierr = KSPSolve(ksp, zero, y);
-    PetscVFPrintf = print;
-  }
-  PetscCall(PetscPopErrorHandler());
+  PetscErrorCode code;
+  std::string msg;
+  PetscCall(CallCatching(
+      comm, what.c_str(),
+      [&]() -> PetscErrorCode {
+        PetscErrorCode ierr = KSPSetUp(ksp);
+        if (!ierr) ierr = KSPSetUpOnBlocks(ksp);
+        if (!ierr) ierr = PCApply(pc, x, y);
+        if (!ierr) {
+          // A solve of A y = 0 from y = 0 with PETSc's printing discarded: PETSc reads its solve-time options
+          // (-ksp_converged_reason, -ksp_view_*, ...) now, before the driver's unused-option check, and the
+          // run's output shows only its real solves.
+          auto print = PetscVFPrintf;
+          PetscVFPrintf = DiscardPrintf;
+          ierr = VecSet(y, 0.0);
+          if (!ierr) ierr = KSPSolve(ksp, zero, y);
+          PetscVFPrintf = print;
+        }
+        return ierr;
+      },
+      &code, &msg));
   PetscCall(VecDestroy(&x));
   PetscCall(VecDestroy(&y));
   PetscCall(VecDestroy(&zero));
-  // Raised on one rank or all: the lowest failing rank's message, on every rank.
-  PetscMPIInt mine = ierr ? rank : size;
-  PetscCallMPI(MPI_Allreduce(&mine, &root, 1, MPI_INT, MPI_MIN, comm));
-  if (root == size) PetscFunctionReturn(PETSC_SUCCESS);
-  char msg[512] = "";
-  if (rank == root) PetscCall(PetscStrncpy(msg, caught.message.c_str(), sizeof msg));
-  PetscCallMPI(MPI_Bcast(msg, sizeof msg, MPI_CHAR, root, comm));
-  for (char *c = msg; *c; ++c)
-    if (*c == '\n') *c = ' ';
-  DcCheckInput(false, "%s: PETSc cannot set this solver up: %s", what.c_str(), msg[0] ? msg : "(no message)");
+  if (!code) PetscFunctionReturn(PETSC_SUCCESS);
+  DcCheckInput(false, "%s: PETSc cannot set this solver up: %s", what.c_str(),
+               msg.empty() ? "(no message)" : msg.c_str());
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -467,7 +448,8 @@ PetscErrorCode SolverFitDefaults(KSP ksp) {
     if (ksp->pc_side == PC_SIDE_DEFAULT || ksp->pc_side == side)
       supported = ksp->normsupporttable[norm][side] > 0;
   if (!user && !supported) PetscCall(KSPSetNormType(ksp, KSP_NORM_DEFAULT));
-  PetscCall(PetscObjectTypeCompare((PetscObject)ksp, KSPPREONLY, &preonly));
+  PetscCall(
+      PetscObjectTypeCompareAny((PetscObject)ksp, &preonly, KSPPREONLY, KSPNONE, "")); // one type, two names
   PetscCall(PetscOptionsHasName(NULL, prefix, "-ksp_initial_guess_nonzero", &user));
   if (preonly && !user) PetscCall(KSPSetInitialGuessNonzero(ksp, PETSC_FALSE));
   PetscBool guess;

@@ -22,6 +22,10 @@ PetscErrorCode OptionRequireNonNegative(const char *name, PetscReal v);
 // Checks -<prefix>ksp_type and -<prefix>pc_type against PETSc's registered types, naming the option.
 PetscErrorCode SolverCheckTypes(const char *prefix);
 
+// "option -<prefix>pc_type X (with -<prefix>ksp_type Y)": the solver in force, the option the user set first
+// (their own words where they gave them).
+PetscErrorCode SolverInForce(KSP ksp, std::string *what);
+
 // Sets ksp up on the operators it holds (KSPSetUp, KSPSetUpOnBlocks, and one preconditioner application,
 // which some PETSc types need before they fail) with PETSc's errors caught on every rank: a solver the
 // options make impossible becomes one input-error line naming the -<prefix>ksp_type / -<prefix>pc_type in

@@ -130,8 +130,12 @@ PetscErrorCode Projection::Project(const LesGrid &g, Vec RHOl, PetscReal coef, V
     PetscCall(VecCopy(P, x_)); // same parallel layout (same ownership ranges, dof 1)
     PetscCall(KSPSetOperators(ksp_, A_, A_));
     PetscCall(KSPSetReusePreconditioner(ksp_, reuse ? PETSC_TRUE : PETSC_FALSE));
-    PetscCall(KSPSolve(ksp_, b_, x_));
+    PetscCall(SolveCatching("pressure solve (ppe_)", ksp_, b_, x_, what));
     PetscCall(PetscLogEventEnd(ev_solve_, 0, 0, 0, 0));
+    if (!what->empty()) { // an error, not a convergence failure: a fresh preconditioner would not help
+      *ok = false;
+      PetscFunctionReturn(PETSC_SUCCESS);
+    }
     PetscCall(KSPGetIterationNumber(ksp_, its));
     PetscCall(KSPGetConvergedReason(ksp_, &reason));
     rebuilt_ = !reuse;

@@ -136,7 +136,12 @@ PetscErrorCode ImplicitViscous::Solve(const LesGrid &g, Vec MUl, Vec RHOl, Petsc
       break;
     }
     PetscCall(KSPSetOperators(ksp_, A_, A_));
-    PetscCall(KSPSolve(ksp_, b_, x_));
+    PetscCall(
+        SolveCatching(comp ? "momentum solve (mom_, v)" : "momentum solve (mom_, u)", ksp_, b_, x_, what));
+    if (!what->empty()) {
+      *ok = false;
+      break;
+    }
     PetscCall(KSPGetConvergedReason(ksp_, &reason));
     PetscCall(KSPGetIterationNumber(ksp_, &n));
     *its += n;

@@ -200,8 +200,12 @@ PetscErrorCode Ppe::Solve(const Particles &P, const PpeSystem &s, std::vector<do
   }
   ksp_rows_ = P.n_own;
   PetscCall(KSPSetOperators(ksp_, A_, A_));
-  PetscCall(KSPSolve(ksp_, b_, x_));
+  PetscCall(SolveCatching("pressure solve (ppe_)", ksp_, b_, x_, what));
   PetscCall(PetscLogEventEnd(ev_solve_, 0, 0, 0, 0));
+  if (!what->empty()) {
+    *ok = false;
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
   PetscCall(KSPGetIterationNumber(ksp_, its));
   PetscCall(KSPGetConvergedReason(ksp_, &reason));
   PetscReal rnorm;

@@ -56,11 +56,85 @@ int main(int argc, char **argv) {
   PetscCall(dcflow::SolveCheckFinite("pressure solve (ppe_)", A, b, x, w, &what));
   CHECK(what.find("non-finite matrix diagonal on rank " + last) != std::string::npos);
   if (!rank) std::printf("last message: %s\n", what.c_str());
+  PetscCall(fill(2.0));
+
+  // A PETSc error inside a solve (common/finite.hpp SolveCatching): a shell preconditioner raises the error
+  // class set here on every rank; the solve returns with one line naming the solver and PETSc's message, and
+  // the class decides between bad input and a numerical failure.
+  PetscOptionsSetValue(NULL, "-ppe_ksp_type", "cg"); // the user's words, which the line quotes
+  KSP ksp;
+  PC pc;
+  static PetscErrorCode raise = 0;
+  PetscCall(KSPCreate(PETSC_COMM_WORLD, &ksp));
+  PetscCall(KSPSetOptionsPrefix(ksp, "ppe_"));
+  PetscCall(KSPSetType(ksp, KSPCG));
+  PetscCall(KSPGetPC(ksp, &pc));
+  PetscCall(PCSetType(pc, PCSHELL));
+  PetscCall(PCShellSetApply(pc, [](PC, Vec r, Vec z) -> PetscErrorCode {
+    PetscFunctionBeginUser;
+    PetscCheck(!raise, PETSC_COMM_SELF, raise, "the shell cannot do this");
+    PetscCall(VecCopy(r, z));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }));
+  PetscCall(KSPSetOperators(ksp, A, A));
+  PetscCall(VecSet(b, 1.0));
+  PetscCall(VecSet(x, 0.0));
+  PetscCall(dcflow::SolveCatching("pressure solve (ppe_)", ksp, b, x, &what));
+  CHECK(what.empty()); // a solve without an error says nothing
+  raise = PETSC_ERR_SUP;
+  PetscCall(dcflow::SolveCatching("pressure solve (ppe_)", ksp, b, x, &what));
+  CHECK(what == "pressure solve (ppe_): PETSc cannot solve with option -ppe_ksp_type cg (with -ppe_pc_type "
+                "shell): the shell cannot do this");
+  CHECK(dcflow::SolveErrorIsInput());
+  raise = PETSC_ERR_PLIB;
+  PetscCall(dcflow::SolveCatching("momentum solve (mom_, u)", ksp, b, x, &what));
+  CHECK(what.find("momentum solve (mom_, u): PETSc failed solving with option -ppe_ksp_type cg") == 0);
+  CHECK(!dcflow::SolveErrorIsInput());
+  if (!rank) std::printf("solve error: %s\n", what.c_str());
+  PetscCall(KSPDestroy(&ksp));
+
+  // Raised on the last rank only, outside any collective: every rank gets its code and message; when every
+  // rank raises, the lowest rank's error is the one reported.
+  PetscErrorCode code;
+  std::string msg;
+  PetscCall(dcflow::CallCatching(
+      PETSC_COMM_WORLD, "test",
+      [&]() -> PetscErrorCode {
+        PetscFunctionBeginUser;
+        PetscCheck(rank != size - 1, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "rank %d says\nno", (int)rank);
+        PetscFunctionReturn(PETSC_SUCCESS);
+      },
+      &code, &msg));
+  CHECK(code == PETSC_ERR_ARG_WRONG);
+  CHECK(msg == "rank " + last + " says no");
+  PetscCall(dcflow::CallCatching(
+      PETSC_COMM_WORLD, "test",
+      [&]() -> PetscErrorCode {
+        PetscFunctionBeginUser;
+        SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB + rank, "rank %d", (int)rank);
+      },
+      &code, &msg));
+  CHECK(code == PETSC_ERR_LIB && msg == "rank 0");
+  PetscBool stuck;
+  PetscCall(PetscOptionsHasName(NULL, NULL, "-stuck", &stuck));
+  if (stuck) {
+    // Rank 0 raises while the others wait in a collective it never joins: it waits 2 s, then aborts the run
+    // with one line (the ctest unit_finite_stuck_n2 looks for it).
+    PetscCall(dcflow::CallCatching(
+        PETSC_COMM_WORLD, "test",
+        [&]() -> PetscErrorCode {
+          PetscFunctionBeginUser;
+          PetscCheck(rank != 0, PETSC_COMM_SELF, PETSC_ERR_LIB, "rank 0 gave up");
+          PetscCallMPI(MPI_Barrier(PETSC_COMM_WORLD));
+          PetscFunctionReturn(PETSC_SUCCESS);
+        },
+        &code, &msg, 2.0));
+  }
   PetscCall(MatDestroy(&A));
   PetscCall(VecDestroy(&b));
   PetscCall(VecDestroy(&x));
   PetscCall(VecDestroy(&w));
-  const int code = dctest::Finish();
+  const int failures = dctest::Finish();
   PetscCall(PetscFinalize());
-  return code;
+  return failures;
 }
