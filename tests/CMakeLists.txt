@@ -144,6 +144,9 @@ dcflow_test(cli_dt_retry_off "cli;stability" ${DCTEST} error --code 2 --match "C
 cli_error(dt_retry_negative 1 "option -dt_retry: -1 must be in" ${LOCK} -dt_retry -1)
 dcflow_test(cli_help cli ${MPIRUN} -n 1 ${DCFLOW} -help)
 set_tests_properties(cli_help PROPERTIES PASS_REGULAR_EXPRESSION "-les_convection.*-domain_lx|-domain_lx.*-les_nx")
+# -help of both methods: no empty "()" manual pages, list options with all their values, set-up options listed.
+dcflow_test(cli_help_format cli ${DCFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/help_check.py ${DCFLOW} "${MPIRUN_STR}"
+            ${CMAKE_CURRENT_BINARY_DIR}/help_check -n 1 -- -options_file ${OPTS}/scenes/lock_exchange.opts)
 
 # --- parallel: 1 and 2 ranks agree to solver tolerance -------------------------------------------------------
 dcflow_test(mpi2_les_ranks mpi2 ${DCTEST} ranks --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" --rtol 1e-6

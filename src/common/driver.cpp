@@ -92,9 +92,9 @@ static PetscErrorCode RunOptionsRead(RunOptions *o) {
                             "", o->dt_retry, &o->dt_retry, NULL));
   PetscCall(PetscOptionsString("-restart", "Continue from this checkpoint (checkpoint.h5 of an earlier run)",
                                "", restart, restart, sizeof restart, NULL));
-  PetscCall(PetscOptionsRealArray("-froude_fit",
-                                  "Window t/t0 = a,b of the front-speed fit for the Froude number", "",
-                                  o->fit, &nfit, &set_fit));
+  PetscCall(OptionsRealArray(PetscOptionsObject, "-froude_fit",
+                             "Window t/t0 = a,b of the front-speed fit for the Froude number", o->fit, 2,
+                             &nfit, &set_fit));
   PetscOptionsEnd();
   o->method = names[imethod];
   DcCheckInput(!set_dir || dir[0], "option -output_dir: needs a folder name (got an empty one)");
@@ -207,13 +207,16 @@ PetscErrorCode Run::Help() {
     PetscCall(meth->SetFromOptions());
   }
   PetscCall(PetscPrintf(
-      comm_, "\nLinear solvers take the prefixes ppe_ (pressure Poisson) and mom_ (implicit "
-             "momentum): -ppe_ksp_type, -ppe_pc_type, -ppe_ksp_monitor, -ppe_ksp_view ...\n"
-             "Recipes: petsc_options/solvers/. Scenes: petsc_options/scenes/. Methods: "
-             "petsc_options/methods/.\n"
-             "-diagnostics_columns prints the columns of diagnostics.csv (name, unit, meaning).\n"));
-  // The solvers themselves, with their prefixes and current values (the LES sets BoomerAMG's smoother to
-  // Chebyshev unless -ppe_pc_hypre_boomeramg_relax_type_* says otherwise).
+      comm_,
+      "\nLinear solvers take the prefixes ppe_ (pressure Poisson) and mom_ (implicit "
+      "momentum): -ppe_ksp_type, -ppe_pc_type, -ppe_ksp_monitor, -ppe_ksp_view ...\n"
+      "Recipes: petsc_options/solvers/. Scenes: petsc_options/scenes/. Methods: "
+      "petsc_options/methods/.\n"
+      "-diagnostics_columns prints the columns of diagnostics.csv (name, unit, meaning).\n"
+      "The ppe_ solver below is CG + BoomerAMG to rtol 1e-8 on the true residual, as both methods create "
+      "it; the VOF-LES makes Chebyshev BoomerAMG's smoother unless -ppe_pc_hypre_boomeramg_relax_type_* "
+      "says otherwise (PETSc's relax_type lines show hypre's own default).\n"));
+  // The solvers themselves, with their prefixes and current values.
   for (bool ppe : {true, false}) {
     KSP ksp;
     PetscCall(ppe ? PpeKspCreate(comm_, &ksp) : MomKspCreate(comm_, &ksp));
@@ -681,9 +684,11 @@ PetscErrorCode Run::Main(int *exit_code) {
     PetscCall(PetscPrintf(comm_, "%s", ColumnsMarkdown().c_str()));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
+  if (help) PetscCall(HelpFilter(true));
   PetscCall(RunOptionsRead(&opt_));
   if (help) {
     PetscCall(Help());
+    PetscCall(HelpFilter(false));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
   wall0_ = MPI_Wtime();

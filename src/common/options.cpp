@@ -77,6 +77,67 @@ PetscErrorCode OptionCheckRealArray(const char *name) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+PetscErrorCode OptionsRealArray(PetscOptionItems *items, const char *name, const char *text,
+                                PetscReal *values, PetscInt ndefault, PetscInt *n, PetscBool *set) {
+  const PetscBool had = items->printhelp;
+  const bool print = had && items->count == 1 && !items->alreadyprinted;
+  PetscFunctionBeginUser;
+  items->printhelp = PETSC_FALSE; // PETSc's own line is the one replaced
+  PetscErrorCode ierr = PetscOptionsRealArray_Private(items, name, text, "", values, n, set);
+  items->printhelp = had;
+  PetscCall(ierr);
+  if (!*set) *n = ndefault;
+  if (!print) PetscFunctionReturn(PETSC_SUCCESS);
+  const char *prefix = items->prefix ? items->prefix : "";
+  if (*n == 0)
+    PetscCall((*PetscHelpPrintf)(items->comm, "  -%s%s <none>: %s\n", prefix, name + 1, text));
+  else {
+    // PETSc's own number format (%g printed through PETSc keeps a decimal point: "2.").
+    PetscCall((*PetscHelpPrintf)(items->comm, "  -%s%s <%g", prefix, name + 1, (double)values[0]));
+    for (PetscInt i = 1; i < *n; ++i) PetscCall((*PetscHelpPrintf)(items->comm, ",%g", (double)values[i]));
+    PetscCall((*PetscHelpPrintf)(items->comm, ">: %s\n", text));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+namespace {
+
+PetscErrorCode (*g_help_printf)(MPI_Comm, const char[], ...) = nullptr; // PETSc's, while the filter is on
+
+PetscErrorCode FilteredHelp(MPI_Comm comm, const char format[], ...) {
+  std::vector<char> buf(512);
+  size_t full = 0;
+  va_list args;
+  PetscFunctionBeginUser;
+  va_start(args, format);
+  PetscErrorCode ierr = PetscVSNPrintf(buf.data(), buf.size(), format, &full, args);
+  va_end(args);
+  PetscCall(ierr);
+  if (full >= buf.size()) {
+    buf.resize(full + 1);
+    va_start(args, format);
+    ierr = PetscVSNPrintf(buf.data(), buf.size(), format, &full, args);
+    va_end(args);
+    PetscCall(ierr);
+  }
+  std::string line(buf.data());
+  const std::string empty_man = " ()\n";
+  if (line.size() >= empty_man.size() &&
+      line.compare(line.size() - empty_man.size(), empty_man.size(), empty_man) == 0)
+    line.replace(line.size() - empty_man.size(), empty_man.size(), "\n");
+  PetscCall((*g_help_printf)(comm, "%s", line.c_str()));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+} // namespace
+
+PetscErrorCode HelpFilter(bool on) {
+  PetscFunctionBeginUser;
+  if (on && !g_help_printf) g_help_printf = PetscHelpPrintf, PetscHelpPrintf = FilteredHelp;
+  if (!on && g_help_printf) PetscHelpPrintf = g_help_printf, g_help_printf = nullptr;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode OptionRequirePositive(const char *name, PetscReal v) {
   PetscFunctionBeginUser;
   DcCheckInput(v > 0 && std::isfinite((double)v), "option %s: %.6g must be > 0", name, (double)v);

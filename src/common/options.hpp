@@ -15,6 +15,17 @@ PetscErrorCode OptionCheckReal(const char *name);
 PetscErrorCode OptionCheckInt(const char *name);
 PetscErrorCode OptionCheckRealArray(const char *name);
 
+// PetscOptionsRealArray inside a PetscOptionsBegin block (items: its PetscOptionsObject), with a -help line
+// that shows every current value, "  -name <a,b,...>: text" ("<none>" for an empty list): PETSc 3.18's shows
+// the first only, and for an option without defaults an entry of the caller's buffer. values holds ndefault
+// defaults and room for *n; *n becomes the count read when the option is set, as with PetscOptionsRealArray.
+PetscErrorCode OptionsRealArray(PetscOptionItems *items, const char *name, const char *text,
+                                PetscReal *values, PetscInt ndefault, PetscInt *n, PetscBool *set);
+
+// While on, PETSc's help printer (PetscHelpPrintf) drops the " ()" that ends each of dcflow's option lines:
+// PETSc closes every line with the option's manual page in parentheses, and dcflow's options have none.
+PetscErrorCode HelpFilter(bool on);
+
 // Value constraints, each with a message naming the option and value.
 PetscErrorCode OptionRequirePositive(const char *name, PetscReal v);
 PetscErrorCode OptionRequireNonNegative(const char *name, PetscReal v);

@@ -79,14 +79,17 @@ PetscErrorCode SceneFromOptions(Scene *s) {
   PetscCall(PetscOptionsReal("-ambient_nu",
                              "Kinematic viscosity of the ambient fluid [m^2/s] (effect viscosity)", "",
                              s->ambient.nu, &s->ambient.nu, NULL));
-  PetscCall(PetscOptionsRealArray("-dense_region", "Box(es) of dense fluid x0,y0,x1,y1[,x0,y0,x1,y1...] [m]",
-                                  "", region, &nregion, &set_region));
-  PetscCall(PetscOptionsRealArray("-dense_circle", "Disc(s) of dense fluid cx,cy,r[,cx,cy,r...] [m]", "",
-                                  circle, &ncircle, &set_circle));
-  PetscCall(PetscOptionsRealArray("-dense_ellipse",
-                                  "Ellipse(s) of dense fluid cx,cy,rx,ry[,...], semi-axes rx along x and ry "
-                                  "along y [m] (an oscillating drop)",
-                                  "", ellipse, &nellipse, &set_ellipse));
+  PetscCall(OptionsRealArray(PetscOptionsObject, "-dense_region",
+                             "Box(es) of dense fluid x0,y0,x1,y1[,x0,y0,x1,y1...] [m]", region, 0, &nregion,
+                             &set_region));
+  PetscCall(OptionsRealArray(PetscOptionsObject, "-dense_circle",
+                             "Disc(s) of dense fluid cx,cy,r[,cx,cy,r...] [m]", circle, 0, &ncircle,
+                             &set_circle));
+  PetscCall(
+      OptionsRealArray(PetscOptionsObject, "-dense_ellipse",
+                       "Ellipse(s) of dense fluid cx,cy,rx,ry[,...], semi-axes rx along x and ry along y [m] "
+                       "(an oscillating drop)",
+                       ellipse, 0, &nellipse, &set_ellipse));
   PetscCall(PetscOptionsReal("-surface_tension_sigma",
                              "Surface tension coefficient [N/m] (effect surface_tension)", "", s->sigma,
                              &s->sigma, NULL));

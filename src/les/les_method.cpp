@@ -161,6 +161,7 @@ PetscErrorCode LesMethod::SetFromOptions() {
   PetscCall(OptionRequirePositive("-les_cfl_max", cfl_max_));
   DcCheckInput(growth_ >= 1, "option -les_dt_growth: %.6g must be >= 1", (double)growth_);
   PetscCall(sgsm_.SetFromOptions((SgsModel)sgs_));
+  PetscCall(ppe_.SetFromOptions());
   DcCheckInput(gradient_ == 0 || sgs_ != 0,
                "option -les_gradient fourth: the fourth-order gradient is the "
                "sub-grid model's strain rate; it needs -les_sgs smagorinsky or dynamic");

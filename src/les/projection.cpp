@@ -8,6 +8,23 @@
 
 namespace dcflow {
 
+PetscErrorCode Projection::SetFromOptions() {
+  PetscFunctionBeginUser;
+  PetscCall(OptionCheckReal("-les_ppe_reuse_growth"));
+  PetscOptionsBegin(PETSC_COMM_WORLD, NULL, "VOF-LES pressure solve", "LES");
+  PetscCall(PetscOptionsBool("-les_ppe_reuse_pc",
+                             "Reuse the PPE preconditioner across steps while its iteration "
+                             "count stays low",
+                             "", reuse_, &reuse_, NULL));
+  PetscCall(PetscOptionsReal("-les_ppe_reuse_growth",
+                             "Rebuild the reused preconditioner when the iterations exceed "
+                             "this factor times (plus 2) its count when built",
+                             "", growth_, &growth_, NULL));
+  PetscOptionsEnd();
+  DcCheckInput(growth_ >= 1, "option -les_ppe_reuse_growth: %.6g must be >= 1", (double)growth_);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode Projection::SetUp(const LesGrid &g, Vec RHOl) {
   PetscFunctionBeginUser;
   PetscCall(SolverCheckTypes("ppe_"));
@@ -24,18 +41,6 @@ PetscErrorCode Projection::SetUp(const LesGrid &g, Vec RHOl) {
   // against 279.8 / 159.0 ms per step in the same window (bench/results/les_bench_1500_cheby.md,
   // les_bench_1500_sor.md).
   PetscCall(PpeKspCreate(PETSC_COMM_WORLD, &ksp_, "-ppe_pc_hypre_boomeramg_relax_type_all Chebyshev"));
-  PetscCall(OptionCheckReal("-les_ppe_reuse_growth"));
-  PetscOptionsBegin(PETSC_COMM_WORLD, NULL, "VOF-LES pressure solve", "LES");
-  PetscCall(PetscOptionsBool("-les_ppe_reuse_pc",
-                             "Reuse the PPE preconditioner across steps while its iteration "
-                             "count stays low",
-                             "", reuse_, &reuse_, NULL));
-  PetscCall(PetscOptionsReal("-les_ppe_reuse_growth",
-                             "Rebuild the reused preconditioner when the iterations exceed "
-                             "this factor times (plus 2) its count when built",
-                             "", growth_, &growth_, NULL));
-  PetscOptionsEnd();
-  DcCheckInput(growth_ >= 1, "option -les_ppe_reuse_growth: %.6g must be >= 1", (double)growth_);
   // A convective outflow prescribes the outlet velocity with zero net flux, so the pressure stays pure
   // Neumann.
   const bool closed = g.bc[Top] != Bc::Open;

@@ -15,6 +15,8 @@ namespace dcflow {
 
 class Projection {
 public:
+  // The reuse rule's options (-les_ppe_reuse_*), with the method's, so that -help lists them.
+  PetscErrorCode SetFromOptions();
   // RHOl: the initial cell density, to set the solver up on the real operator.
   PetscErrorCode SetUp(const LesGrid &g, Vec RHOl);
   PetscErrorCode Destroy();
