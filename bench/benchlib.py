@@ -240,3 +240,42 @@ def event_fractions(t, events, stage="Step"):
 def results_path(name, tag=""):
     """bench/results/NAME[_TAG], without the extension."""
     return os.path.join(ROOT, "bench", "results", name + (("_" + tag) if tag else ""))
+
+
+def busy_cores(seconds=2.0):
+    """How many cores the machine's other work keeps busy now: the non-idle share of /proc/stat's CPU time over
+    `seconds`, times the core count (call it between runs: the bench's own runs are not running then)."""
+    def sample():
+        f = [float(x) for x in open("/proc/stat").readline().split()[1:]]
+        return f[3] + f[4], sum(f)  # idle + iowait, all
+    i0, a0 = sample()
+    time.sleep(seconds)
+    i1, a1 = sample()
+    return (os.cpu_count() or 1) * (1 - (i1 - i0) / max(a1 - a0, 1e-9))
+
+
+_patience_spent = False  # the last wait ran out: the load is long, later runs only check until it is quiet again
+
+
+def wait_quiet(limit=0.5, patience=600, poll=60, who="bench"):
+    """Waits (polling every `poll` s, at most `patience` s) until other work keeps fewer than `limit` cores busy
+    (busy_cores). The 1-minute load average cannot say this between a bench's own back-to-back runs: on two cores
+    its own 2-rank runs keep it near 2. After a wait that ran out, the next calls only check (a long load would
+    otherwise cost `patience` a run) until one finds the machine quiet. Returns (busy cores at the start of the
+    run, True when quiet). BENCH_NO_WAIT=1 in the environment: no wait (a trial of a script, marked not quiet)."""
+    global _patience_spent
+    if os.environ.get("BENCH_NO_WAIT"):  # a trial run of a script, not a measurement
+        return busy_cores(0.2), False
+    t0 = time.time()
+    while True:
+        b = busy_cores()
+        if b < limit:
+            _patience_spent = False
+            return b, True
+        if _patience_spent or time.time() - t0 >= patience:
+            if not _patience_spent:
+                print(f"{who}: still {b:.2f} cores busy after {patience:.0f} s; running anyway (marked)", flush=True)
+            _patience_spent = True
+            return b, False
+        print(f"{who}: {b:.2f} cores busy (load {os.getloadavg()[0]:.2f}); waiting {poll:.0f} s", flush=True)
+        time.sleep(poll)
