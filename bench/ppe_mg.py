@@ -30,6 +30,7 @@ ap.add_argument("--ranks", default="1")
 ap.add_argument("--steps", type=int, default=10)
 ap.add_argument("--recipes", default=",".join(RECIPES))
 ap.add_argument("--repeat", type=int, default=3)
+ap.add_argument("--patience", type=float, default=600, help="s to wait for a quiet machine before a run")
 ap.add_argument("--tag", default="")
 a = ap.parse_args()
 work = os.path.join(ROOT, "bench", "work", "ppe_mg" + (f"_{a.tag}" if a.tag else ""))
@@ -51,7 +52,7 @@ for rep in range(a.repeat):
                                  f"{ROOT}/petsc_options/methods/les.opts", "-les_nx", nx, "-les_ny", ny, "-output_dir", out,
                                  "-output_overwrite", "-log_view", f":{log}:ascii_csv"] + (
                     ["-max_steps", str(a.steps)] if a.steps else []) + opts
-                busy, quiet = wait_quiet(who="bench")
+                busy, quiet = wait_quiet(patience=a.patience, poll=min(60, a.patience), who="bench")
                 print("bench:", " ".join(cmd), flush=True)
                 p = subprocess.run(cmd, capture_output=True, text=True, env=ENV)
                 r = dict(grid=grid, ranks=ranks, recipe=name, status="ok", message="", quiet=quiet)

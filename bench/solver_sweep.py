@@ -2,9 +2,9 @@
 """PPE solver sweep on frozen lock-exchange states at several sizes: iterations, PC set-up and solve time per step
 on 1 and 2 ranks, and how the iterations grow under refinement.
 
-  bench/solver_sweep.py [--method les|sph] [--sizes 375x75,750x150,1500x300 | 0.02,0.01,0.005] [--ranks 1,2]
+  bench/solver_sweep.py [--method les|sph] [--sizes 400x80,800x160,1600x320 | 0.02,0.01,0.005] [--ranks 1,2]
                         [--t-freeze 4] [--steps 3] [--repeat 3] [--slow 2] [--only NAME,...] [--reuse-freeze]
-                        [--tag NAME]
+                        [--patience 600] [--tag NAME]
 
 Per size (LES: cells nx x ny; ISPH: -sph_dx) a run on 2 ranks to t = --t-freeze writes the state (checkpoint.h5);
 every solver then restarts from it for --steps steps with the preconditioner built every step (LES:
@@ -45,7 +45,7 @@ SOLVERS = [
     ("paper: explicit Jacobi iteration of eq. 7", ["-sph_ppe", "explicit", "-sph_explicit_rtol", "1e-8",
                                                     "-sph_explicit_max_it", "100000"], "sph"),
 ]
-DEFAULT_SIZES = {"les": "375x75,750x150,1500x300", "sph": "0.02,0.01,0.005"}
+DEFAULT_SIZES = {"les": "400x80,800x160,1600x320", "sph": "0.02,0.01,0.005"}
 
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
 ap.add_argument("--method", default="les", choices=["les", "sph"])
@@ -58,6 +58,7 @@ ap.add_argument("--slow", type=float, default=2.0, help="s a step above which a 
 ap.add_argument("--only", default="", help="comma list of solver-name substrings to run")
 ap.add_argument("--reuse-freeze", action="store_true", help="keep a frozen state from an earlier call")
 ap.add_argument("--timeout", type=float, default=1200)
+ap.add_argument("--patience", type=float, default=600, help="s to wait for a quiet machine before a timed run")
 ap.add_argument("--tag", default="")
 a = ap.parse_args()
 sizes = (a.sizes or DEFAULT_SIZES[a.method]).split(",")
@@ -130,7 +131,7 @@ def timed(size, ckpt, n, name, extra, k):
         "-output_overwrite", "-diagnostics_every", "1e-12", "-log_view", f":{log}:ascii_csv"] + per_step + extra
     if "preonly" not in extra:  # PREONLY reads no tolerances: the option would be refused as unused
         cmd += ["-ppe_ksp_max_it", "20000"]
-    busy, quiet = wait_quiet(who="sweep")
+    busy, quiet = wait_quiet(patience=a.patience, poll=min(60, a.patience), who="sweep")
     code, err = run(cmd, a.timeout)
     r = {"method": a.method, "size": size, "solver": name, "ranks": n}
     if code != 3:

@@ -9,7 +9,7 @@ namespace dcflow {
 // Exit codes of a run (also summary.json "exit_status").
 enum ExitCode {
   EXIT_DONE = 0,      // reached -t_end
-  EXIT_INPUT = 1,     // bad input (one line says which option)
+  EXIT_INPUT = 1,     // bad input (one line says which option), or a solver PETSc cannot run for this solve
   EXIT_NUMERICS = 2,  // NaN, diverged solve, CFL blow-up, collapsed dt: last good state written
   EXIT_MAX_STEPS = 3, // stopped at -max_steps as asked, checkpoint written
   EXIT_IO = 4, // an output could not be written (disk full, unwritable): the previous checkpoint intact
