@@ -1,6 +1,7 @@
 #include "common/finite.hpp"
 #include "common/options.hpp"
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -87,11 +88,10 @@ PetscErrorCode CallCatching(MPI_Comm comm, const char *context, const std::funct
   PetscErrorCode ierr = call();
   PetscCall(PetscPopErrorHandler());
   if (ierr && !caught.code) caught.code = ierr;
-  for (char &c : caught.message)
-    if (c == '\n') c = ' ';
-  std::string folded;
+  std::string folded; // one line: PETSc's messages run on over indented lines
   for (char c : caught.message)
-    if (c != ' ' || (!folded.empty() && folded.back() != ' ')) folded += c;
+    if (!std::isspace((unsigned char)c) || (!folded.empty() && folded.back() != ' '))
+      folded += std::isspace((unsigned char)c) ? ' ' : c;
   while (!folded.empty() && folded.back() == ' ') folded.pop_back();
   PetscMPIInt mine = caught.code ? rank : size;
   MPI_Request req;
@@ -130,7 +130,7 @@ PetscErrorCode SolveCatching(const char *solve, KSP ksp, Vec b, Vec x, std::stri
   PetscFunctionBeginUser;
   PetscCall(CallCatching(
       PetscObjectComm((PetscObject)ksp), solve, [&] { return KSPSolve(ksp, b, x); }, &code, &msg));
-  what->clear();
+  what->clear(), g_solve_error_input = false;
   if (!code) PetscFunctionReturn(PETSC_SUCCESS);
   // The classes that say the options asked for something this solver cannot do; a corrupt object or a bad
   // pointer (PETSC_ERR_ARG_CORRUPT, _BADPTR) says PETSc or dcflow went wrong, as every other class does.
