@@ -4,7 +4,7 @@ on 1 and 2 ranks, and how the iterations grow under refinement.
 
   bench/solver_sweep.py [--method les|sph] [--sizes 400x80,800x160,1600x320 | 0.02,0.01,0.005] [--ranks 1,2]
                         [--t-freeze 4] [--steps 3] [--repeat 3] [--slow 2] [--only NAME,...] [--reuse-freeze]
-                        [--patience 600] [--tag NAME]
+                        [--patience 600] [--resume | --report] [--tag NAME]
 
 Per size (LES: cells nx x ny; ISPH: -sph_dx) a run on 2 ranks to t = --t-freeze writes the state (checkpoint.h5);
 every solver then restarts from it for --steps steps with the preconditioner built every step (LES:
@@ -57,6 +57,8 @@ ap.add_argument("--repeat", type=int, default=3)
 ap.add_argument("--slow", type=float, default=2.0, help="s a step above which a solver is run once")
 ap.add_argument("--only", default="", help="comma list of solver-name substrings to run")
 ap.add_argument("--reuse-freeze", action="store_true", help="keep a frozen state from an earlier call")
+ap.add_argument("--resume", action="store_true", help="continue the sweep of the journal (implies --reuse-freeze)")
+ap.add_argument("--report", action="store_true", help="write the results of the journal only")
 ap.add_argument("--timeout", type=float, default=1200)
 ap.add_argument("--patience", type=float, default=600, help="s to wait for a quiet machine before a timed run")
 ap.add_argument("--tag", default="")
@@ -95,7 +97,7 @@ def run(cmd, timeout):
 def freeze(size):
     d = os.path.join(work, size, "freeze")
     ckpt = os.path.join(d, "checkpoint.h5")
-    if a.reuse_freeze and os.path.isfile(ckpt):
+    if (a.reuse_freeze or a.resume) and os.path.isfile(ckpt):
         print(f"sweep: reusing {ckpt}", flush=True)
         return ckpt, json.load(open(os.path.join(d, "summary.json")))
     shutil.rmtree(d, ignore_errors=True)
@@ -148,7 +150,32 @@ def timed(size, ckpt, n, name, extra, k):
 
 
 rows, info = {}, {}
-for size in sizes:
+
+
+def merge(key, r):
+    """Adds run r of solver key to rows: the fastest of the runs on a quiet machine; of all of them when none was
+    (marked)."""
+    prev = rows.get(key)
+    r["runs"] = (prev["runs"] + 1) if prev else 1
+    if prev and r["status"] == "ok" and (prev["quiet"], -prev["total_s"]) > (r["quiet"], -r["total_s"]):
+        r = dict(prev, runs=r["runs"])
+    rows[key] = r
+
+
+# Every run goes into a journal as it ends: --resume continues an interrupted sweep, --report writes the results
+# of the journal without running anything.
+journal = os.path.join(work, "journal.jsonl")
+done = set()
+if (a.resume or a.report) and os.path.isfile(journal):
+    for line in open(journal):
+        j = json.loads(line)
+        if j["row"]["size"] in sizes and any(s[0] == j["row"]["solver"] for s in solvers):
+            merge((j["row"]["size"], j["row"]["ranks"], j["row"]["solver"]), j["row"])
+            info[j["row"]["size"]] = j["row"]["unknowns"]
+            done.add((j["row"]["size"], j["row"]["ranks"], j["row"]["solver"], j["rep"]))
+elif os.path.isfile(journal):
+    os.remove(journal)
+for size in [] if a.report else sizes:
     ckpt, summ = freeze(size)
     info[size] = unknowns(summ)
     for rep in range(a.repeat):
@@ -156,18 +183,17 @@ for size in sizes:
             for k, (name, extra, _) in enumerate(solvers):
                 key = (size, n, name)
                 prev = rows.get(key)
-                if prev and (prev["status"] != "ok" or prev["total_s"] > a.slow):
+                if (size, n, name, rep) in done or (prev and (prev["status"] != "ok" or prev["total_s"] > a.slow)):
                     continue
                 r = timed(size, ckpt, n, name, extra, k)
                 r["unknowns"] = info[size]
-                r["runs"] = (prev["runs"] + 1) if prev else 1
-                # The fastest of the runs on a quiet machine; of all of them when none was (marked).
-                if prev and r["status"] == "ok" and (prev["quiet"], -prev["total_s"]) > (r["quiet"], -r["total_s"]):
-                    r = dict(prev, runs=r["runs"])
-                rows[key] = r
+                with open(journal, "a") as f:
+                    f.write(json.dumps({"rep": rep, "row": r}) + "\n")
+                merge(key, dict(r))
                 msg = (f"{r['iterations']:.1f} its, set-up {r['setup_s']:.4f} s, solve {r['solve_s']:.4f} s"
                        if r["status"] == "ok" else f"{r['status']}: {r['message']}")
                 print(f"  {size} n{n} rep {rep}: {name}: {msg}", flush=True)
+sizes = [s for s in sizes if s in info]
 
 # --- output ---------------------------------------------------------------------------------------------------
 cols = ["method", "size", "unknowns", "solver", "ranks", "status", "iterations", "setup_s", "solve_s", "total_s",
