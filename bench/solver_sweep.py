@@ -131,7 +131,7 @@ def timed(size, ckpt, n, name, extra, k):
     cmd = MPIEXEC + ["-n", str(n), DCFLOW] + base_options(size) + [
         "-restart", os.path.join(out, "restart.h5"), "-max_steps", str(a.steps), "-output_dir", out,
         "-output_overwrite", "-diagnostics_every", "1e-12", "-log_view", f":{log}:ascii_csv"] + per_step + extra
-    if "preonly" not in extra:  # PREONLY reads no tolerances: the option would be refused as unused
+    if "preonly" not in extra and "-sph_ppe" not in extra:  # PREONLY reads no tolerances, explicit has no KSP
         cmd += ["-ppe_ksp_max_it", "20000"]
     busy, quiet = wait_quiet(patience=a.patience, poll=min(60, a.patience), who="sweep")
     code, err = run(cmd, a.timeout)
