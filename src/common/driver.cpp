@@ -1,5 +1,6 @@
 #include "common/driver.hpp"
 #include "common/columns.hpp"
+#include "common/finite.hpp"
 #include "common/log.hpp"
 #include "common/method.hpp"
 #include "common/options.hpp"
@@ -91,9 +92,9 @@ static PetscErrorCode RunOptionsRead(RunOptions *o) {
                             "", o->dt_retry, &o->dt_retry, NULL));
   PetscCall(PetscOptionsString("-restart", "Continue from this checkpoint (checkpoint.h5 of an earlier run)",
                                "", restart, restart, sizeof restart, NULL));
-  PetscCall(PetscOptionsRealArray("-froude_fit",
-                                  "Window t/t0 = a,b of the front-speed fit for the Froude number", "",
-                                  o->fit, &nfit, &set_fit));
+  PetscCall(OptionsRealArray(PetscOptionsObject, "-froude_fit",
+                             "Window t/t0 = a,b of the front-speed fit for the Froude number", o->fit, 2,
+                             &nfit, &set_fit));
   PetscOptionsEnd();
   o->method = names[imethod];
   DcCheckInput(!set_dir || dir[0], "option -output_dir: needs a folder name (got an empty one)");
@@ -206,13 +207,16 @@ PetscErrorCode Run::Help() {
     PetscCall(meth->SetFromOptions());
   }
   PetscCall(PetscPrintf(
-      comm_, "\nLinear solvers take the prefixes ppe_ (pressure Poisson) and mom_ (implicit "
-             "momentum): -ppe_ksp_type, -ppe_pc_type, -ppe_ksp_monitor, -ppe_ksp_view ...\n"
-             "Recipes: petsc_options/solvers/. Scenes: petsc_options/scenes/. Methods: "
-             "petsc_options/methods/.\n"
-             "-diagnostics_columns prints the columns of diagnostics.csv (name, unit, meaning).\n"));
-  // The solvers themselves, with their prefixes and current values (the LES sets BoomerAMG's smoother to
-  // Chebyshev unless -ppe_pc_hypre_boomeramg_relax_type_* says otherwise).
+      comm_,
+      "\nLinear solvers take the prefixes ppe_ (pressure Poisson) and mom_ (implicit "
+      "momentum): -ppe_ksp_type, -ppe_pc_type, -ppe_ksp_monitor, -ppe_ksp_view ...\n"
+      "Recipes: petsc_options/solvers/. Scenes: petsc_options/scenes/. Methods: "
+      "petsc_options/methods/.\n"
+      "-diagnostics_columns prints the columns of diagnostics.csv (name, unit, meaning).\n"
+      "The ppe_ solver below is CG + BoomerAMG to rtol 1e-8 on the true residual, as both methods create "
+      "it; the VOF-LES makes Chebyshev BoomerAMG's smoother unless -ppe_pc_hypre_boomeramg_relax_type_* "
+      "says otherwise (PETSc's relax_type lines show hypre's own default).\n"));
+  // The solvers themselves, with their prefixes and current values.
   for (bool ppe : {true, false}) {
     KSP ksp;
     PetscCall(ppe ? PpeKspCreate(comm_, &ksp) : MomKspCreate(comm_, &ksp));
@@ -521,7 +525,8 @@ PetscErrorCode Run::Stop(int code, const std::string &msg_in, int *exit_code) {
     PetscCall(PetscPrintf(comm_, "dcflow: %s\n", msg.c_str()));
   else
     PetscCall(PetscFPrintf(comm_, stderr, "dcflow: %s%s\n",
-                           code == EXIT_NUMERICS || code == EXIT_IO ? "error: " : "", msg.c_str()));
+                           code == EXIT_INPUT || code == EXIT_NUMERICS || code == EXIT_IO ? "error: " : "",
+                           msg.c_str()));
   *exit_code = code;
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -679,9 +684,11 @@ PetscErrorCode Run::Main(int *exit_code) {
     PetscCall(PetscPrintf(comm_, "%s", ColumnsMarkdown().c_str()));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
+  if (help) PetscCall(HelpFilter(true));
   PetscCall(RunOptionsRead(&opt_));
   if (help) {
     PetscCall(Help());
+    PetscCall(HelpFilter(false));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
   wall0_ = MPI_Wtime();
@@ -850,7 +857,8 @@ PetscErrorCode Run::Main(int *exit_code) {
     }
     PetscCall(PetscLogStagePop());
     if (!res.ok) {
-      PetscCall(Fail(EXIT_NUMERICS, res.what, exit_code));
+      // A solver the options chose that PETSc cannot run here ends as bad input, anything else as numerics.
+      PetscCall(Fail(SolveErrorIsInput() ? EXIT_INPUT : EXIT_NUMERICS, res.what, exit_code));
       PetscFunctionReturn(PETSC_SUCCESS);
     }
     t_ += dt, dt_ = dt, ++step_, ++steps_this_run, ppe_its_ = res.ppe_iterations, cfl_ = res.cfl;

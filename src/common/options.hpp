@@ -15,12 +15,27 @@ PetscErrorCode OptionCheckReal(const char *name);
 PetscErrorCode OptionCheckInt(const char *name);
 PetscErrorCode OptionCheckRealArray(const char *name);
 
+// PetscOptionsRealArray inside a PetscOptionsBegin block (items: its PetscOptionsObject), with a -help line
+// that shows every current value, "  -name <a,b,...>: text" ("<none>" for an empty list): PETSc 3.18's shows
+// the first only, and for an option without defaults an entry of the caller's buffer. values holds ndefault
+// defaults and room for *n; *n becomes the count read when the option is set, as with PetscOptionsRealArray.
+PetscErrorCode OptionsRealArray(PetscOptionItems *items, const char *name, const char *text,
+                                PetscReal *values, PetscInt ndefault, PetscInt *n, PetscBool *set);
+
+// While on, PETSc's help printer (PetscHelpPrintf) drops the " ()" that ends each of dcflow's option lines:
+// PETSc closes every line with the option's manual page in parentheses, and dcflow's options have none.
+PetscErrorCode HelpFilter(bool on);
+
 // Value constraints, each with a message naming the option and value.
 PetscErrorCode OptionRequirePositive(const char *name, PetscReal v);
 PetscErrorCode OptionRequireNonNegative(const char *name, PetscReal v);
 
 // Checks -<prefix>ksp_type and -<prefix>pc_type against PETSc's registered types, naming the option.
 PetscErrorCode SolverCheckTypes(const char *prefix);
+
+// "option -<prefix>pc_type X (with -<prefix>ksp_type Y)": the solver in force, the option the user set first
+// (their own words where they gave them).
+PetscErrorCode SolverInForce(KSP ksp, std::string *what);
 
 // Sets ksp up on the operators it holds (KSPSetUp, KSPSetUpOnBlocks, and one preconditioner application,
 // which some PETSc types need before they fail) with PETSc's errors caught on every rank: a solver the

@@ -231,7 +231,12 @@ PetscErrorCode Ppe::Solve(const Particles &P, const PpeSystem &s, std::vector<do
     if (attempt > 0) PetscCall(guess());
     PetscCall(KSPSetOperators(ksp_, A_, A_));
     PetscCall(KSPSetReusePreconditioner(ksp_, reuse ? PETSC_TRUE : PETSC_FALSE));
-    PetscCall(KSPSolve(ksp_, b_, x_));
+    PetscCall(SolveCatching("pressure solve (ppe_)", ksp_, b_, x_, what));
+    if (!what->empty()) {
+      PetscCall(PetscLogEventEnd(ev_solve_, 0, 0, 0, 0));
+      *ok = false;
+      PetscFunctionReturn(PETSC_SUCCESS);
+    }
     PetscCall(KSPGetIterationNumber(ksp_, its));
     PetscCall(KSPGetConvergedReason(ksp_, &reason));
     rebuilt = !reuse;
