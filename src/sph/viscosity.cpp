@@ -231,7 +231,9 @@ public:
                           "(eddy viscosity (Cs dx)^2 |S| from the SPH velocity gradient, added to the "
                           "Morris term; Gotoh, Shibahara & Sakai 2001)",
                           "", sgs_names, 2, sgs_names[sgs_], &sgs_, NULL));
-    if (sgs_ == 1)
+    PetscBool help = PETSC_FALSE;
+    PetscCall(PetscOptionsHasHelp(NULL, &help));
+    if (sgs_ == 1 || help) // read (and so used) only with the model; -help lists it
       PetscCall(PetscOptionsReal(
           "-sph_sgs_cs", "Smagorinsky constant of -sph_sgs smagorinsky (Dalrymple & Rogers 2006: 0.12)", "",
           cs_, &cs_, NULL));
