@@ -66,15 +66,16 @@ int main(int argc, char **argv) {
   }
   PetscCall(PetscPopErrorHandler());
 
-  // The method registry: every method's effects are known effects; sph refuses one it lacks (diffusion: the
-  // miscible model is the VOF's), and both take surface tension.
+  // The method registry: every method's effects are known effects; a method refuses an effect it lacks, and
+  // both take surface tension and diffusion.
   for (const auto &m : MethodRegistry())
     for (const auto &e : m.effects) CHECK(FindEffect(e) != nullptr);
   EffectSet st, diff;
   st.Add("surface_tension");
   diff.Add("diffusion");
   PetscCall(PetscPushErrorHandler(PetscIgnoreErrorHandler, NULL));
-  CHECK(MethodCheckEffects("sph", FindMethod("sph")->effects, diff) == DCFLOW_ERR_INPUT);
+  CHECK(MethodCheckEffects("sph", {"gravity", "viscosity"}, diff) == DCFLOW_ERR_INPUT);
+  CHECK(MethodCheckEffects("sph", FindMethod("sph")->effects, diff) == 0);
   CHECK(MethodCheckEffects("les", FindMethod("les")->effects, diff) == 0);
   CHECK(MethodCheckEffects("sph", FindMethod("sph")->effects, st) == 0);
   CHECK(MethodCheckEffects("les", FindMethod("les")->effects, st) == 0);
