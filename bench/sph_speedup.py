@@ -13,7 +13,7 @@ each runs its own defaults. CPU time is the run's user + system time (all ranks)
 bench/results/sph_speedup[_TAG].{csv,md} with the machine line. With --repeat R each case runs R times per
 build, interleaved old/new, and the fastest counts.
 """
-import argparse, csv, json, os, resource, subprocess, sys, time
+import argparse, csv, json, os, resource, shutil, subprocess, sys, time
 from benchlib import DCFLOW, ENV, MPIEXEC, machine, results_path, write_csv
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -47,8 +47,9 @@ def case_opts(name, binary):
 def run(name, which, binary, rep):
     out = os.path.join(root, "bench", "work", f"speedup_{name}_{which}_{rep}")
     extra = a.opts.split() if which == "this" else []
+    shutil.rmtree(out, ignore_errors=True)  # a fresh folder (older builds have no -output_overwrite)
     cmd = MPIEXEC + ["-n", str(a.ranks), binary] + case_opts(name, binary) + extra + [
-        "-output_dir", out, "-output_overwrite", "-output_every", "1000"]
+        "-output_dir", out, "-output_every", "1000"]
     print("bench:", " ".join(cmd), flush=True)
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.time()
@@ -96,6 +97,6 @@ with open(results_path("sph_speedup", a.tag) + ".md", "w") as f:
             "µs per particle-step | PPE its | front [m] | speed-up | front change |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n")
     for r in results:
         f.write(f"| {label[r['case']]} | {r['build']} | {r['steps']} | {r['particles']} | {r['cpu_s']:.1f} | "
-                f"{r['cpu_per_sim_s']:.0f} | {r['steps_per_sim_s']:.0f} | {r['us_per_particle_step']:.2f} | "
+                f"{r['cpu_per_sim_s']:.3g} | {r['steps_per_sim_s']:.0f} | {r['us_per_particle_step']:.2f} | "
                 f"{r['ppe_its']:.1f} | {r['front_x']:.4f} | {r['speedup']:.2f}x | {100 * r['front_change']:+.2f} % |\n")
 print(open(results_path("sph_speedup", a.tag) + ".md").read())
