@@ -343,6 +343,17 @@ std::string XdmfParticles(const std::string &h5, PetscInt n, const std::vector<X
   return o.str();
 }
 
+PetscErrorCode WriteArray(PetscViewer h5, MPI_Comm comm, const char *name, PetscInt bs, PetscInt n,
+                          const double *data) {
+  Vec w;
+  PetscFunctionBeginUser;
+  PetscCall(VecCreateMPIWithArray(comm, bs, n, PETSC_DECIDE, data, &w));
+  PetscCall(PetscObjectSetName((PetscObject)w, name));
+  PetscCall(VecView(w, h5));
+  PetscCall(VecDestroy(&w));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode WriteDatasetInfo(PetscViewer h5, const std::string &path, const char *units,
                                 const char *legend) {
   PetscFunctionBeginUser;

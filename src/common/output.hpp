@@ -100,6 +100,11 @@ std::string XdmfUniformGrid(const std::string &h5file, PetscInt nx, PetscInt ny,
 // "particles/<name>".
 std::string XdmfParticles(const std::string &h5file, PetscInt n, const std::vector<XdmfField> &points);
 
+// Collective. One dataset `name` in the viewer's current group from each rank's n values (bs per point, n a
+// multiple of bs), the ranks' parts in rank order.
+PetscErrorCode WriteArray(PetscViewer h5, MPI_Comm comm, const char *name, PetscInt bs, PetscInt n,
+                          const double *data);
+
 // HDF5 attributes of one dataset (absolute path): "units" (SI, "1" for a number) and, for integer codes,
 // "legend".
 PetscErrorCode WriteDatasetInfo(PetscViewer h5, const std::string &path, const char *units,

@@ -3,9 +3,9 @@
 #include "common/finite.hpp"
 #include "common/log.hpp"
 #include "common/options.hpp"
+#include "common/output.hpp"
 #include <algorithm>
 #include <cmath>
-#include <tuple>
 #include <vector>
 
 namespace dcflow::sph {
@@ -298,18 +298,12 @@ PetscErrorCode Ppe::Checkpoint(PetscViewer h5) const {
     for (PetscInt k = 0; k < nc; ++k) cols.push_back((double)c[k]), vals.push_back(v[k]);
     PetscCall(MatRestoreRow(Apc_, r, &nc, &c, &v));
   }
-  double nnz = (double)cols.size();
+  const double nnz = (double)cols.size();
   PetscCall(PetscViewerHDF5PushGroup(h5, "/sph_ppe"));
-  for (auto [name, data, n] :
-       {std::tuple{"rowlen", len.data(), (PetscInt)len.size()},
-        std::tuple{"cols", cols.data(), (PetscInt)cols.size()},
-        std::tuple{"vals", vals.data(), (PetscInt)vals.size()}, std::tuple{"rank_nnz", &nnz, (PetscInt)1}}) {
-    Vec w;
-    PetscCall(VecCreateMPIWithArray(comm, 1, n, PETSC_DECIDE, data, &w));
-    PetscCall(PetscObjectSetName((PetscObject)w, name));
-    PetscCall(VecView(w, h5));
-    PetscCall(VecDestroy(&w));
-  }
+  PetscCall(WriteArray(h5, comm, "rowlen", 1, (PetscInt)len.size(), len.data()));
+  PetscCall(WriteArray(h5, comm, "cols", 1, (PetscInt)cols.size(), cols.data()));
+  PetscCall(WriteArray(h5, comm, "vals", 1, (PetscInt)vals.size(), vals.data()));
+  PetscCall(WriteArray(h5, comm, "rank_nnz", 1, 1, &nnz));
   PetscCall(PetscViewerHDF5PopGroup(h5));
   PetscFunctionReturn(PETSC_SUCCESS);
 }

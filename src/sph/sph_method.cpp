@@ -719,13 +719,7 @@ PetscErrorCode SphMethod::WriteFields(PetscViewer h5, const char *group, bool ch
   if (extra)                                                          // the effects' fields
     for (const auto &e : *extra) f.emplace_back(e.name, e.values.data());
   PetscCall(PetscViewerHDF5PushGroup(h5, group));
-  for (auto &[name, data] : f) {
-    Vec w;
-    PetscCall(VecCreateMPIWithArray(s_.P.comm, 1, n, PETSC_DECIDE, data, &w));
-    PetscCall(PetscObjectSetName((PetscObject)w, name));
-    PetscCall(VecView(w, h5));
-    PetscCall(VecDestroy(&w));
-  }
+  for (auto &[name, data] : f) PetscCall(WriteArray(h5, s_.P.comm, name, 1, n, data));
   PetscCall(PetscViewerHDF5PopGroup(h5));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -754,13 +748,8 @@ PetscErrorCode SphMethod::WriteSnapshot(PetscViewer h5, const std::string &name,
   PetscCall(ISToGeneral(vertex));
   PetscCall(PetscObjectSetName((PetscObject)vertex, "vertex"));
   PetscCall(PetscViewerHDF5PushGroup(h5, "/particles"));
-  for (auto [field, bs, data] : {std::tuple{"xy", 2, xy.data()}, std::tuple{"velocity", 3, vel.data()}}) {
-    Vec w;
-    PetscCall(VecCreateMPIWithArray(s_.P.comm, bs, bs * n, PETSC_DECIDE, data, &w));
-    PetscCall(PetscObjectSetName((PetscObject)w, field));
-    PetscCall(VecView(w, h5));
-    PetscCall(VecDestroy(&w));
-  }
+  PetscCall(WriteArray(h5, s_.P.comm, "xy", 2, 2 * n, xy.data()));
+  PetscCall(WriteArray(h5, s_.P.comm, "velocity", 3, 3 * n, vel.data()));
   PetscCall(ISView(vertex, h5));
   PetscCall(PetscViewerHDF5PopGroup(h5));
   PetscCall(ISDestroy(&vertex));
@@ -808,12 +797,8 @@ PetscErrorCode SphMethod::Checkpoint(PetscViewer h5) {
   for (auto [group, name, data, n] : {std::tuple{"/sph", "xb", (const double *)search_.xb.data(), s_.P.n_own},
                                       std::tuple{"/sph", "yb", (const double *)search_.yb.data(), s_.P.n_own},
                                       std::tuple{"/", "sph_rank_count", &count, (PetscInt)1}}) {
-    Vec w;
     PetscCall(PetscViewerHDF5PushGroup(h5, group));
-    PetscCall(VecCreateMPIWithArray(s_.P.comm, 1, n, PETSC_DECIDE, data, &w));
-    PetscCall(PetscObjectSetName((PetscObject)w, name));
-    PetscCall(VecView(w, h5));
-    PetscCall(VecDestroy(&w));
+    PetscCall(WriteArray(h5, s_.P.comm, name, 1, n, data));
     PetscCall(PetscViewerHDF5PopGroup(h5));
   }
   PetscFunctionReturn(PETSC_SUCCESS);
