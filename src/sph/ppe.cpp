@@ -100,6 +100,23 @@ PetscErrorCode Ppe::SetUp(const Particles &P, const PpeSystem &s) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+namespace {
+// A parallel AIJ matrix of n rows a rank, preallocated to dnz / onz entries a row in / outside the diagonal
+// block (*A destroyed first).
+PetscErrorCode CreateAij(MPI_Comm comm, PetscInt n, const std::vector<PetscInt> &dnz,
+                         const std::vector<PetscInt> &onz, Mat *A) {
+  PetscFunctionBeginUser;
+  PetscCall(MatDestroy(A));
+  PetscCall(MatCreate(comm, A));
+  PetscCall(MatSetSizes(*A, n, n, PETSC_DETERMINE, PETSC_DETERMINE));
+  PetscCall(MatSetType(*A, MATAIJ));
+  PetscCall(MatSeqAIJSetPreallocation(*A, 0, dnz.data()));
+  PetscCall(MatMPIAIJSetPreallocation(*A, 0, dnz.data(), 0, onz.data()));
+  PetscCall(MatSetOption(*A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+} // namespace
+
 // A new matrix per step: the pattern is the pairs inside the support at the intermediate positions, so the
 // operator depends on the particles only (not on when the neighbour lists were built).
 PetscErrorCode Ppe::Assemble(const Particles &P, const PpeSystem &s) {
@@ -114,13 +131,7 @@ PetscErrorCode Ppe::Assemble(const Particles &P, const PpeSystem &s) {
       const PetscInt r = P.row[s.col[k]] - P.row_offset;
       ++(r >= 0 && r < n ? dnz[a] : onz[a]);
     }
-  PetscCall(MatDestroy(&A_));
-  PetscCall(MatCreate(P.comm, &A_));
-  PetscCall(MatSetSizes(A_, n, n, PETSC_DETERMINE, PETSC_DETERMINE));
-  PetscCall(MatSetType(A_, MATAIJ));
-  PetscCall(MatSeqAIJSetPreallocation(A_, 0, dnz.data()));
-  PetscCall(MatMPIAIJSetPreallocation(A_, 0, dnz.data(), 0, onz.data()));
-  PetscCall(MatSetOption(A_, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
+  PetscCall(CreateAij(P.comm, n, dnz, onz, &A_));
   std::vector<std::pair<PetscInt, PetscScalar>> entries;
   std::vector<PetscInt> cols;
   std::vector<PetscScalar> vals;
@@ -348,12 +359,7 @@ PetscErrorCode Ppe::Restart(PetscViewer h5, const Particles &P) {
       const PetscInt col = (PetscInt)cols[k];
       ++(col >= r0 && col < r0 + n ? dnz[a] : onz[a]);
     }
-  PetscCall(MatDestroy(&Apc_));
-  PetscCall(MatCreate(P.comm, &Apc_));
-  PetscCall(MatSetSizes(Apc_, n, n, PETSC_DETERMINE, PETSC_DETERMINE));
-  PetscCall(MatSetType(Apc_, MATAIJ));
-  PetscCall(MatSeqAIJSetPreallocation(Apc_, 0, dnz.data()));
-  PetscCall(MatMPIAIJSetPreallocation(Apc_, 0, dnz.data(), 0, onz.data()));
+  PetscCall(CreateAij(P.comm, n, dnz, onz, &Apc_));
   for (PetscInt a = 0, k = 0; a < n; ++a) {
     const PetscInt row = r0 + a, m = (PetscInt)len[a];
     c.resize(m);
