@@ -132,15 +132,30 @@ PetscErrorCode Ppe::Assemble(const Particles &P, const PpeSystem &s) {
       ++(r >= 0 && r < n ? dnz[a] : onz[a]);
     }
   PetscCall(CreateAij(P.comm, n, dnz, onz, &A_));
+  // Each row with its columns in order (an unsorted row is inserted with a shift per entry): put in the
+  // places the neighbour search gave them (the row's places marked with its number, the rest skipped), or
+  // sorted where there are none.
+  const bool placed = s.place.size() == s.col.size() && (PetscInt)s.places.size() == n;
   std::vector<std::pair<PetscInt, PetscScalar>> entries;
-  std::vector<PetscInt> cols;
+  std::vector<PetscInt> cols, mark;
   std::vector<PetscScalar> vals;
   for (PetscInt a = 0; a < n; ++a) {
     const PetscInt row = P.row[a];
+    if (placed) {
+      const PetscInt m = s.places[a];
+      if ((PetscInt)cols.size() < m) cols.resize(m), vals.resize(m), mark.resize(m, -1);
+      cols[s.diag_place[a]] = row, vals[s.diag_place[a]] = s.diag[a], mark[s.diag_place[a]] = a;
+      for (PetscInt k = s.offset[a]; k < s.offset[a + 1]; ++k)
+        cols[s.place[k]] = P.row[s.col[k]], vals[s.place[k]] = -s.coef[k], mark[s.place[k]] = a;
+      PetscInt e = 0;
+      for (PetscInt i = 0; i < m; ++i)
+        if (mark[i] == a) cols[e] = cols[i], vals[e] = vals[i], ++e;
+      PetscCall(MatSetValues(A_, 1, &row, e, cols.data(), vals.data(), INSERT_VALUES));
+      continue;
+    }
     entries.assign(1, {row, s.diag[a]});
     for (PetscInt k = s.offset[a]; k < s.offset[a + 1]; ++k)
       entries.emplace_back(P.row[s.col[k]], -s.coef[k]);
-    // Columns in order: an unsorted row is inserted with a shift per entry.
     std::sort(entries.begin(), entries.end(), [](const auto &l, const auto &r) { return l.first < r.first; });
     cols.resize(entries.size()), vals.resize(entries.size());
     for (size_t k = 0; k < entries.size(); ++k) cols[k] = entries[k].first, vals[k] = entries[k].second;
