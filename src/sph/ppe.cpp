@@ -115,54 +115,89 @@ PetscErrorCode CreateAij(MPI_Comm comm, PetscInt n, const std::vector<PetscInt> 
   PetscCall(MatSetOption(*A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
+
+// The CSR arrays a matrix is made on (MatCreateSeqAIJWithArrays / MatCreateMPIAIJWithSplitArrays use them in
+// place): they live as long as the matrix, which a kept preconditioner's checkpoint may hold past the next
+// step.
+struct CsrArrays {
+  std::vector<PetscInt> di, dj, oi, oj; // the diagonal block (local columns), the rest (global columns)
+  std::vector<PetscScalar> da, oa;
+};
+
+PetscErrorCode DestroyCsr(void *p) {
+  delete static_cast<CsrArrays *>(p);
+  return PETSC_SUCCESS;
+}
 } // namespace
 
 // A new matrix per step: the pattern is the pairs inside the support at the intermediate positions, so the
-// operator depends on the particles only (not on when the neighbour lists were built).
+// operator depends on the particles only (not on when the neighbour lists were built). Its rows are built
+// here in CSR with their columns in order (each entry at the place the neighbour search gave it, the places
+// of the row marked with its number; sorted where the system has no places) and handed to PETSc as they are:
+// inserted entry by entry (MatSetValues) they cost a tenth of the step.
 PetscErrorCode Ppe::Assemble(const Particles &P, const PpeSystem &s) {
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(ev_asm_, 0, 0, 0, 0));
-  const PetscInt n = P.n_own;
-  std::vector<PetscInt> dnz(n, 1), onz(n, 0);
-  // A column is in the diagonal block when its row is this rank's: every owned particle, and a periodic ghost
-  // of one (the halo sends a particle near one end of a periodic box to its own rank, shifted).
-  for (PetscInt a = 0; a < n; ++a)
-    for (PetscInt k = s.offset[a]; k < s.offset[a + 1]; ++k) {
-      const PetscInt r = P.row[s.col[k]] - P.row_offset;
-      ++(r >= 0 && r < n ? dnz[a] : onz[a]);
-    }
-  PetscCall(CreateAij(P.comm, n, dnz, onz, &A_));
-  // Each row with its columns in order (an unsorted row is inserted with a shift per entry): put in the
-  // places the neighbour search gave them (the row's places marked with its number, the rest skipped), or
-  // sorted where there are none.
+  const PetscInt n = P.n_own, r0 = P.row_offset;
+  auto *csr = new CsrArrays;
+  csr->di.assign(1, 0), csr->oi.assign(1, 0);
+  csr->dj.reserve(s.col.size() + n), csr->da.reserve(s.col.size() + n);
   const bool placed = s.place.size() == s.col.size() && (PetscInt)s.places.size() == n;
   std::vector<std::pair<PetscInt, PetscScalar>> entries;
   std::vector<PetscInt> cols, mark;
   std::vector<PetscScalar> vals;
   for (PetscInt a = 0; a < n; ++a) {
-    const PetscInt row = P.row[a];
+    PetscInt m = 0;
     if (placed) {
-      const PetscInt m = s.places[a];
+      m = s.places[a];
       if ((PetscInt)cols.size() < m) cols.resize(m), vals.resize(m), mark.resize(m, -1);
-      cols[s.diag_place[a]] = row, vals[s.diag_place[a]] = s.diag[a], mark[s.diag_place[a]] = a;
+      cols[s.diag_place[a]] = P.row[a], vals[s.diag_place[a]] = s.diag[a], mark[s.diag_place[a]] = a;
       for (PetscInt k = s.offset[a]; k < s.offset[a + 1]; ++k)
         cols[s.place[k]] = P.row[s.col[k]], vals[s.place[k]] = -s.coef[k], mark[s.place[k]] = a;
-      PetscInt e = 0;
-      for (PetscInt i = 0; i < m; ++i)
-        if (mark[i] == a) cols[e] = cols[i], vals[e] = vals[i], ++e;
-      PetscCall(MatSetValues(A_, 1, &row, e, cols.data(), vals.data(), INSERT_VALUES));
-      continue;
+    } else {
+      entries.assign(1, {P.row[a], s.diag[a]});
+      for (PetscInt k = s.offset[a]; k < s.offset[a + 1]; ++k)
+        entries.emplace_back(P.row[s.col[k]], -s.coef[k]);
+      std::sort(entries.begin(), entries.end(),
+                [](const auto &l, const auto &r) { return l.first < r.first; });
+      m = (PetscInt)entries.size();
+      if ((PetscInt)cols.size() < m) cols.resize(m), vals.resize(m), mark.resize(m, -1);
+      for (PetscInt i = 0; i < m; ++i) cols[i] = entries[i].first, vals[i] = entries[i].second, mark[i] = a;
     }
-    entries.assign(1, {row, s.diag[a]});
-    for (PetscInt k = s.offset[a]; k < s.offset[a + 1]; ++k)
-      entries.emplace_back(P.row[s.col[k]], -s.coef[k]);
-    std::sort(entries.begin(), entries.end(), [](const auto &l, const auto &r) { return l.first < r.first; });
-    cols.resize(entries.size()), vals.resize(entries.size());
-    for (size_t k = 0; k < entries.size(); ++k) cols[k] = entries[k].first, vals[k] = entries[k].second;
-    PetscCall(MatSetValues(A_, 1, &row, (PetscInt)cols.size(), cols.data(), vals.data(), INSERT_VALUES));
+    PetscInt last = -1; // a column twice (a periodic image of a neighbour): the later value, as INSERT_VALUES
+    for (PetscInt i = 0; i < m; ++i) {
+      if (mark[i] != a) continue;
+      const PetscInt c = cols[i];
+      const bool own = c >= r0 && c < r0 + n;
+      auto &j = own ? csr->dj : csr->oj;
+      auto &v = own ? csr->da : csr->oa;
+      const PetscInt start = own ? csr->di.back() : csr->oi.back();
+      if (c == last && (PetscInt)j.size() > start)
+        v.back() = vals[i];
+      else
+        j.push_back(own ? c - r0 : c), v.push_back(vals[i]);
+      last = c;
+    }
+    csr->di.push_back((PetscInt)csr->dj.size()), csr->oi.push_back((PetscInt)csr->oj.size());
   }
-  PetscCall(MatAssemblyBegin(A_, MAT_FINAL_ASSEMBLY));
-  PetscCall(MatAssemblyEnd(A_, MAT_FINAL_ASSEMBLY));
+  PetscCall(MatDestroy(&A_));
+  PetscMPIInt size;
+  PetscCallMPI(MPI_Comm_size(P.comm, &size));
+  // Empty arrays still need an address.
+  for (auto *v : {&csr->dj, &csr->oj}) v->reserve(1);
+  for (auto *v : {&csr->da, &csr->oa}) v->reserve(1);
+  if (size == 1)
+    PetscCall(MatCreateSeqAIJWithArrays(P.comm, n, n, csr->di.data(), csr->dj.data(), csr->da.data(), &A_));
+  else
+    PetscCall(MatCreateMPIAIJWithSplitArrays(P.comm, n, n, PETSC_DETERMINE, PETSC_DETERMINE, csr->di.data(),
+                                             csr->dj.data(), csr->da.data(), csr->oi.data(), csr->oj.data(),
+                                             csr->oa.data(), &A_));
+  PetscContainer keep;
+  PetscCall(PetscContainerCreate(P.comm, &keep));
+  PetscCall(PetscContainerSetPointer(keep, csr));
+  PetscCall(PetscContainerSetUserDestroy(keep, DestroyCsr));
+  PetscCall(PetscObjectCompose((PetscObject)A_, "dcflow_csr", (PetscObject)keep));
+  PetscCall(PetscContainerDestroy(&keep));
   if (s.singular) {
     // The constants on the unknowns (the wall particles out of reach keep their identity rows).
     MatNullSpace ns;
