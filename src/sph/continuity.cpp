@@ -93,10 +93,13 @@ PetscErrorCode Continuity::Run(SphState &s, double dt, double dt_stable, double 
     for (int k = s.nl.offset[a]; k < s.nl.offset[a + 1]; ++k) {
       const int b = s.nl.index[k];
       const double xab = xs[a] - xs[b], yab = ys[a] - ys[b], r2 = xab * xab + yab * yab;
-      double gx = 0, gy = 0;
-      if (r2 < support * support) K.Grad(xab, yab, &gx, &gy);
-      s.pairGx[k] = gx, s.pairGy[k] = gy, s.pairF[k] = (xab * gx + yab * gy) / (r2 + s.ctx.eta2);
-      if (s.pairF[k] != 0) s.act_k.push_back(k);
+      double gx = 0, gy = 0, F = 0;
+      if (r2 < support * support) { // the skin's pairs (half the list) skip the division
+        K.Grad(xab, yab, &gx, &gy);
+        F = (xab * gx + yab * gy) / (r2 + s.ctx.eta2);
+        if (F != 0) s.act_k.push_back(k);
+      }
+      s.pairGx[k] = gx, s.pairGy[k] = gy, s.pairF[k] = F;
       // Under -sph_wall_pressure neumann the walls enter through the PPE's Neumann condition instead.
       if (dummy || s.Fluid(b)) {
         div += V * ((us[a] - us[b]) * gx + (vs[a] - vs[b]) * gy);

@@ -132,9 +132,9 @@ PetscErrorCode DestroyCsr(void *p) {
 
 // A new matrix per step: the pattern is the pairs inside the support at the intermediate positions, so the
 // operator depends on the particles only (not on when the neighbour lists were built). Its rows are built
-// here in CSR with their columns in order (each entry at the place the neighbour search gave it, the places
-// of the row marked with its number; sorted where the system has no places) and handed to PETSc as they are:
-// inserted entry by entry (MatSetValues) they cost a tenth of the step.
+// here in CSR, each sorted by column, and handed to PETSc as they are: inserted entry by entry (MatSetValues)
+// they cost a tenth of the step. (Each row's order taken from the neighbour search instead, sorted at every
+// list build, cost more: the lists are rebuilt nearly every step while the flow is fast.)
 PetscErrorCode Ppe::Assemble(const Particles &P, const PpeSystem &s) {
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(ev_asm_, 0, 0, 0, 0));
@@ -142,40 +142,22 @@ PetscErrorCode Ppe::Assemble(const Particles &P, const PpeSystem &s) {
   auto *csr = new CsrArrays;
   csr->di.assign(1, 0), csr->oi.assign(1, 0);
   csr->dj.reserve(s.col.size() + n), csr->da.reserve(s.col.size() + n);
-  const bool placed = s.place.size() == s.col.size() && (PetscInt)s.places.size() == n;
   std::vector<std::pair<PetscInt, PetscScalar>> entries;
-  std::vector<PetscInt> cols, mark;
-  std::vector<PetscScalar> vals;
   for (PetscInt a = 0; a < n; ++a) {
-    PetscInt m = 0;
-    if (placed) {
-      m = s.places[a];
-      if ((PetscInt)cols.size() < m) cols.resize(m), vals.resize(m), mark.resize(m, -1);
-      cols[s.diag_place[a]] = P.row[a], vals[s.diag_place[a]] = s.diag[a], mark[s.diag_place[a]] = a;
-      for (PetscInt k = s.offset[a]; k < s.offset[a + 1]; ++k)
-        cols[s.place[k]] = P.row[s.col[k]], vals[s.place[k]] = -s.coef[k], mark[s.place[k]] = a;
-    } else {
-      entries.assign(1, {P.row[a], s.diag[a]});
-      for (PetscInt k = s.offset[a]; k < s.offset[a + 1]; ++k)
-        entries.emplace_back(P.row[s.col[k]], -s.coef[k]);
-      std::sort(entries.begin(), entries.end(),
-                [](const auto &l, const auto &r) { return l.first < r.first; });
-      m = (PetscInt)entries.size();
-      if ((PetscInt)cols.size() < m) cols.resize(m), vals.resize(m), mark.resize(m, -1);
-      for (PetscInt i = 0; i < m; ++i) cols[i] = entries[i].first, vals[i] = entries[i].second, mark[i] = a;
-    }
+    entries.assign(1, {P.row[a], s.diag[a]});
+    for (PetscInt k = s.offset[a]; k < s.offset[a + 1]; ++k)
+      entries.emplace_back(P.row[s.col[k]], -s.coef[k]);
+    std::sort(entries.begin(), entries.end(), [](const auto &l, const auto &r) { return l.first < r.first; });
     PetscInt last = -1; // a column twice (a periodic image of a neighbour): the later value, as INSERT_VALUES
-    for (PetscInt i = 0; i < m; ++i) {
-      if (mark[i] != a) continue;
-      const PetscInt c = cols[i];
+    for (const auto &[c, val] : entries) {
       const bool own = c >= r0 && c < r0 + n;
       auto &j = own ? csr->dj : csr->oj;
       auto &v = own ? csr->da : csr->oa;
       const PetscInt start = own ? csr->di.back() : csr->oi.back();
       if (c == last && (PetscInt)j.size() > start)
-        v.back() = vals[i];
+        v.back() = val;
       else
-        j.push_back(own ? c - r0 : c), v.push_back(vals[i]);
+        j.push_back(own ? c - r0 : c), v.push_back(val);
       last = c;
     }
     csr->di.push_back((PetscInt)csr->dj.size()), csr->oi.push_back((PetscInt)csr->oj.size());

@@ -36,9 +36,6 @@ enum PpeRow : PetscInt {
 // every neighbour, Dirichlet ones included), the right-hand side, and the Dirichlet flags (owned and ghosts).
 struct PpeSystem {
   std::vector<PetscInt> offset, col; // CSR over owned rows, non-Dirichlet neighbours only
-  // Where each entry and each row's diagonal go among the row's columns in order (places 0 .. places[a]):
-  // unset (empty), the assembly sorts the row.
-  std::vector<PetscInt> place, diag_place, places;
   std::vector<double> coef, diag, rhs;
   std::vector<PetscInt> dirichlet; // n_all, a PpeRow: nonzero = not an unknown of the solve
   std::vector<double> fixed;       // n_all: the pressure of a Dirichlet particle

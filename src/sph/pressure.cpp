@@ -69,7 +69,7 @@ PetscErrorCode Pressure::SetUp(SphState &s, double p_level) {
   sys.rhs.assign(n, 0.0);
   sys.dirichlet.assign(s.P.n_all, RowSolved);
   sys.fixed.assign(s.P.n_all, 0.0);
-  sys.col.clear(), sys.coef.clear(), sys.place.clear();
+  sys.col.clear(), sys.coef.clear();
   PetscCall(ppe.SetUp(s.P, sys));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -108,11 +108,8 @@ PetscErrorCode Pressure::Rows(SphState &s, double dt, bool pinned) {
   const double V = c.V;
   const bool mean = s.pair_rho == PairDensity::Mean;
   sys.offset.assign(n + 1, 0);
-  sys.col.clear(), sys.coef.clear(), sys.place.clear();
+  sys.col.clear(), sys.coef.clear();
   sys.diag.assign(n, 0), sys.rhs.assign(n, 0);
-  sys.diag_place.assign(s.diag_place.begin(), s.diag_place.end());
-  sys.places.resize(n);
-  for (PetscInt a = 0; a < n; ++a) sys.places[a] = s.nl.Count((int)a) + 1;
   for (PetscInt a = 0; a < n; ++a) {
     if (sys.dirichlet[a]) {
       sys.offset[a + 1] = (PetscInt)sys.col.size();
@@ -180,7 +177,7 @@ PetscErrorCode Pressure::Rows(SphState &s, double dt, bool pinned) {
       }
       D += C;
       if (!sys.dirichlet[b])
-        sys.col.push_back(b), sys.coef.push_back(C), sys.place.push_back(s.col_place[k]);
+        sys.col.push_back(b), sys.coef.push_back(C);
       else
         rhs += C * sys.fixed[b];
     }

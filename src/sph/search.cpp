@@ -74,16 +74,6 @@ PetscErrorCode Search::BuildLists(SphState &s) {
     }
   PetscCall(PetscLogEventBegin(ev_, 0, 0, 0, 0));
   BuildNeighbours(P.x, P.y, (int)P.n_own, s.Radius(), P.box.x0, P.box.y0, P.box.x1, P.box.y1, &s.nl);
-  // The PPE's column order of each row, for as long as the lists hold (the rows' numbers change only here).
-  s.col_place.resize(s.nl.index.size()), s.diag_place.resize(P.n_own);
-  std::vector<std::pair<PetscInt, int>> cols;
-  for (PetscInt a = 0; a < P.n_own; ++a) {
-    cols.assign(1, {P.row[a], -1});
-    for (int k = s.nl.offset[a]; k < s.nl.offset[a + 1]; ++k) cols.emplace_back(P.row[s.nl.index[k]], k);
-    std::sort(cols.begin(), cols.end());
-    for (int i = 0; i < (int)cols.size(); ++i)
-      (cols[i].second < 0 ? s.diag_place[a] : s.col_place[cols[i].second]) = i;
-  }
   PetscCall(PetscLogEventEnd(ev_, 0, 0, 0, 0));
   PetscCall(WallPartners(s));
   xb.assign(P.x.begin(), P.x.begin() + P.n_own);

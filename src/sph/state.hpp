@@ -47,10 +47,6 @@ struct SphState {
   // Per owned particle, its list entries inside the support at x~ (act_k[act_off[a] .. act_off[a + 1])): the
   // later sums of a step walk these only, not the skin's (at a skin of one spacing half the list).
   std::vector<int> act_off, act_k;
-  // Per list entry, the place of its particle's global row among the columns of its row (the row's own
-  // particle included, at diag_place[a]), set at each build: the PPE's rows go into the matrix in column
-  // order without a sort every step (the sort was a third of the assembly).
-  std::vector<int> col_place, diag_place;
   // The kernel-gradient correction of each owned particle at x~ (Bonet & Lok 1999, kernel_correction.cpp):
   // the inverse moment matrix (4 per particle) and its determinant; empty when no phase needs it.
   std::vector<double> corr, corr_det;
