@@ -555,3 +555,14 @@ dcflow_test(output_max_steps_row mpi2 ${DCTEST} run --dcflow ${DCFLOW} --mpiexec
 dcflow_test(stability_last_step stability ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 2
             --out ${CMAKE_CURRENT_BINARY_DIR}/stability_last_step --expect diag.dt.last=5e-3,1
             --expect diag.p_max.last=0,60 -- ${SPH_LOCK} -sph_dx 0.01 -t_end 3.739)
+# An open top's side walls (-bc_top open: the generator raises them to 1.5 times the box height). The dam break
+# (dx 5 mm, void above) to t = 0.65 s, 2 ranks: the surge runs up the far wall above the box (to y = 0.41 m in a
+# box 0.3 m high, below the side walls' 0.45 m; it reaches them by t = 0.75 s); no fluid particle stands outside
+# the side walls in any snapshot, and the box has (160 + 6) x 3 + 2 x 3 x 90 = 1 038 wall particles. With side
+# walls only as high as the box the count fails (858); the water stays inside the wall line even then, to this
+# time (the wall guard reflects at the line: the same highest particle to four digits).
+dcflow_test(verification_sph_open_top "verification;mpi2" ${DCFLOW_PYTHON}
+            ${CMAKE_CURRENT_SOURCE_DIR}/sph/check_open_top.py ${DCFLOW} "${MPIRUN_STR}"
+            ${CMAKE_CURRENT_BINARY_DIR}/sph_open_top -n 2 --lx 0.8 --ly 0.3 --walls 1038 -- -options_file
+            ${OPTS}/scenes/dam_break.opts -options_file ${OPTS}/methods/sph.opts -ambient_rho 0 -bc_top open
+            -sph_dx 0.005 -t_end 0.65 -output_every 0.05)
