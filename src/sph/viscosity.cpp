@@ -176,7 +176,11 @@ PetscErrorCode ViscosityPredict(const Context &c, double dt, std::vector<double>
 
 // -sph_sgs smagorinsky: the sub-particle-scale eddy viscosity (Gotoh, Shibahara & Sakai 2001), nu_t = (cs
 // dx)^2 |S|, |S| = sqrt(2 S:S), S from the SPH velocity gradient sum_b V_b (u_b - u_a) (x) grad_a W_ab;
-// no-slip wall neighbours carry Morris's mirrored velocity. Owned fluid particles only.
+// no-slip wall neighbours carry Morris's mirrored velocity. Owned fluid particles only. No near-wall damping:
+// the first particle row of a dam-break surge at dx = 2 mm (U ~ 1-2 m/s, y = 1 mm) sits at y+ ~ 60-120 by the
+// log law, where Van Driest's (1 - exp(-y+ / 26))^2 would be 0.81-0.98, and 1 from the second row on; under
+// -sph_wall_function loglaw the wall pairs' shear is the law's, not nu_t's. At finer spacings (the first row
+// at y+ ~ 30) the model over-predicts nu_t there by up to 2x.
 PetscErrorCode SpsEddyViscosity(const Context &c, double cs, const std::vector<double> &u,
                                 const std::vector<double> &v, std::vector<double> &nut,
                                 const SupportPairs *sp) {
