@@ -65,7 +65,7 @@ PetscErrorCode Particles::Create(MPI_Comm c, const ParticleBox &b, double radius
   if (carry_c) PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, "concentration", 1, PETSC_REAL));
   PetscCall(DMSwarmFinalizeFieldRegister(swarm_));
   PetscCall(DMSwarmSetLocalSizes(swarm_, 0, 16));
-  PetscCall(DMSetUp(swarm_)); // on every rank (PETSC_3.18_NOTES.md)
+  PetscCall(DMSetUp(swarm_)); // on every rank (docs/petsc_notes.md)
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -147,12 +147,15 @@ PetscErrorCode Particles::Migrate(bool *ok, std::string *what) {
     }
   PetscCallMPI(MPI_Allreduce(out, gout, 3, MPI_DOUBLE, MPI_MAX, comm));
   if (gout[0] > 0) {
-    char msg[256];
-    PetscCall(
-        PetscSNPrintf(msg, sizeof msg,
-                      "a particle left the particle box [%.4g, %.4g] x [%.4g, %.4g] m (near x = %.4g, y = "
-                      "%.4g); try a smaller time step (-sph_cfl)",
-                      box.x0, box.x1, box.y0, box.y1, gout[1], gout[2]));
+    char msg[512];
+    PetscCall(PetscSNPrintf(
+        msg, sizeof msg,
+        "a particle left the particle box [%.4g, %.4g] x [%.4g, %.4g] m (near x = %.4g, y = "
+        "%.4g); %s",
+        box.x0, box.x1, box.y0, box.y1, gout[1], gout[2],
+        gout[2] > box.y1 ? "a splash above the box (under an open top a taller -domain_ly), or a "
+                           "step too long: try a smaller -sph_cfl"
+                         : "try a smaller time step (-sph_cfl)"));
     *ok = false, *what = msg;
     PetscCall(PetscLogEventEnd(ev, 0, 0, 0, 0));
     PetscFunctionReturn(PETSC_SUCCESS);
