@@ -11,7 +11,7 @@ decomposePar, `mpirun -np R interFoam -parallel`, reconstructPar), runs dcflow o
 the ratios. The interFoam set-up is its damBreak tutorial's (OpenFOAM v1912: Euler, MULES with vanLeer, PCG + DIC,
 maxCo 1, laminar), in the scene's closed box with no-slip walls and the scene's fluids, no surface tension (the
 dcflow scenes have none). The front is the bottom cell row's last cell with a dense fraction above 1/2, for both
-codes (DESIGN.md's front_x). Dam break: error in Z against Martin & Moyce (1952) as in
+codes (docs/design.md's front_x). Dam break: error in Z against Martin & Moyce (1952) as in
 tests/validation/check_dam_break.py; lock exchange: Fr fitted over t/t0 in [2, end].
 Results: bench/results/openfoam_compare[_TAG].{csv,md}, openfoam_compare[_TAG].png.
 """

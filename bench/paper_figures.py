@@ -207,7 +207,7 @@ def main():
                      f"{S[key]['wall_s']:.1f} |")
     lines += ["", f"Largest ISPH-LES difference of the nose (the foremost dense point) over t/t0 in [1, 8.6]: "
               f"**{100 * reln[kn]:.1f} %** at t/t0 = {grid[kn]:.2f} (mean {100 * np.mean(reln):.1f} %); the paper: about "
-              f"8 %. On the bottom-row front (DESIGN.md's front_x): {100 * rel[k]:.1f} % at t/t0 = {grid[k]:.2f}; the "
+              f"8 %. On the bottom-row front (docs/design.md's front_x): {100 * rel[k]:.1f} % at t/t0 = {grid[k]:.2f}; the "
               f"LES's bottom cell row lags and jumps once the no-slip floor lifts the nose above it, the more the "
               f"thinner the row (its Fr is then not a front speed)."]
 

@@ -1,4 +1,4 @@
-// dcflow: two-fluid density currents with ISPH and VOF-LES on PETSc. See DESIGN.md and README.md.
+// dcflow: two-fluid density currents with ISPH and VOF-LES on PETSc. See docs/design.md and README.md.
 #include "common/driver.hpp"
 #include <cstdio>
 #include <cstdlib>

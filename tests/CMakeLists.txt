@@ -499,3 +499,7 @@ cli_error(ppe_preonly_guess 1 "option -ppe_ksp_initial_guess_nonzero: -ppe_ksp_t
 # The README's diagnostics.csv column dictionary is the code's (scripts/columns.py regenerates it).
 dcflow_test(cli_readme_columns cli ${DCFLOW_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/columns.py --dcflow ${DCFLOW}
             --check)
+# The options reference docs/options.md is dcflow's -help (scripts/options.py regenerates it).
+dcflow_test(docs_options cli ${DCFLOW_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/options.py --dcflow ${DCFLOW} --check)
+# Every link and repository path of the README, docs/ and bench/README.md resolves (scripts/links.py).
+dcflow_test(docs_links cli ${DCFLOW_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/links.py)

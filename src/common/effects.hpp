@@ -1,5 +1,5 @@
 // The physical effects a scene may list (-effects), the options that belong to each, and the check of a
-// scene's list against what a method provides. Names here are the user contract of DESIGN.md.
+// scene's list against what a method provides. Names here are the user contract of docs/design.md.
 #pragma once
 #include "common/compat.hpp"
 #include <string>

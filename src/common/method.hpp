@@ -1,5 +1,5 @@
-// The interface between the time driver and a method (DESIGN.md "Architecture"). The driver owns time, output
-// and failure; a method owns its discretisation. PETSc-style verbs: SetFromOptions, SetUp, Step, View.
+// The interface between the time driver and a method (docs/design.md "Architecture"). The driver owns time,
+// output and failure; a method owns its discretisation. PETSc-style verbs: SetFromOptions, SetUp, Step, View.
 #pragma once
 #include "common/checkpoint.hpp"
 #include "common/output.hpp"

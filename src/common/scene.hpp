@@ -55,7 +55,7 @@ struct Scene {
   enum class InitialFlow { None, TaylorGreen } initial_flow = InitialFlow::None;
   PetscReal initial_u0 = 0;
 
-  // Derived scales (DESIGN.md): H, g' = g (rho_d - rho_a)/rho_a (g for a void ambient), t0 = sqrt(H/g');
+  // Derived scales (docs/design.md): H, g' = g (rho_d - rho_a)/rho_a (g for a void ambient), t0 = sqrt(H/g');
   // dam-break scales (ambient >= 100x lighter): column width a, T = t sqrt(2 g / a).
   PetscReal H = 0, gprime = 0, t0 = 0, column_width = 0, T_scale = 0;
 

@@ -7,7 +7,7 @@
 // with 1/16; where that neighbour lies beyond a wall its weight goes to the cell inside (the zero normal
 // gradient of the Neumann wall). Coarse operators are Galerkin (P^T A P, restriction P^T), which keep the
 // 1000:1 density jump on every level. The piecewise-constant prolongation PETSc offers for cell-centred DMDAs
-// (DMDA_Q0) needs 37 CG iterations with 3 levels where BoomerAMG needs 6 at 1500 x 300 (PETSC_3.18_NOTES.md).
+// (DMDA_Q0) needs 37 CG iterations with 3 levels where BoomerAMG needs 6 at 1500 x 300 (docs/petsc_notes.md).
 //
 // Levels: -ppe_pc_mg_levels, or by default as many as halve both counts to a coarse grid of at least 8 cells
 // per direction and rank. Galerkin coarse operators are the default; the user's -ppe_pc_mg_* options win.

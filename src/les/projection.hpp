@@ -4,7 +4,7 @@
 // Walls give homogeneous Neumann conditions (the face flux is zero); a closed box has the constant null
 // space, attached to the operator, with the right-hand side made consistent. KSP prefix "ppe_"; default CG
 // with hypre BoomerAMG (8-9 iterations to 1e-8 on 1500x300 against ~1000 for BiCGStab + ILU,
-// PETSC_3.18_NOTES.md).
+// docs/petsc_notes.md).
 #pragma once
 #include "les/state.hpp"
 #include <petscksp.h>

@@ -1,4 +1,5 @@
-// The VOF-LES effects, constructed only when the scene lists them (DESIGN.md: one explicit register_all).
+// The VOF-LES effects, constructed only when the scene lists them (docs/design.md: one explicit
+// register_all).
 #include "les/effects.hpp"
 
 namespace dcflow {

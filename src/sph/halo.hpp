@@ -1,4 +1,4 @@
-// The ghost-particle halo of the parallel SPH (PETSc 3.18's DMSwarm has none, PETSC_3.18_NOTES.md): every
+// The ghost-particle halo of the parallel SPH (PETSc 3.18's DMSwarm has none, docs/petsc_notes.md): every
 // owned particle closer than the search radius to another rank's region is sent there as a ghost. One PetscSF
 // with the owned particles as roots and the ghost slots as leaves: Bcast refreshes ghosts from their owners,
 // Reduce (MPI_SUM) returns what ghosts accumulated (pair contributions) to the owners. Rank regions are boxes

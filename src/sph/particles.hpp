@@ -3,7 +3,7 @@
 //
 // The swarm is the store of record at every re-partition: the owned state is written into its fields,
 // DMSwarmMigrate sends each particle to the rank owning its cell, and the global count is checked
-// (PETSc 3.18's migration deletes what it cannot place, silently: PETSC_3.18_NOTES.md). The owned particles
+// (PETSc 3.18's migration deletes what it cannot place, silently: docs/petsc_notes.md). The owned particles
 // are then sorted by (cell, global id), which makes the order, and so every sum, independent of the history:
 // a restarted run repeats an unbroken one bit for bit. Ghosts (owned particles of other ranks within the
 // search radius of this rank's particles) come from the PetscSF halo of halo.hpp.

@@ -1,5 +1,5 @@
-// The ISPH effects, constructed only when the scene lists them (DESIGN.md: one explicit register_all). Effect
-// interface has no room of its own: the phases are the particles'.
+// The ISPH effects, constructed only when the scene lists them (docs/design.md: one explicit register_all).
+// Effect interface has no room of its own: the phases are the particles'.
 #include "common/options.hpp"
 #include "sph/effects.hpp"
 

@@ -600,9 +600,9 @@ PetscErrorCode SphMethod::Commit(double dt, double umax, double rho_err, double 
 PetscErrorCode SphMethod::Diagnose(Diagnostics *d) {
   PetscFunctionBeginUser;
   const Scene &s = *scene_;
-  // Front (DESIGN.md): bins of two spacings along the floor strip (y < one spacing); a bin counts when the
-  // dense particles fill more than half of its area, and the front is the edge (half a spacing ahead) of the
-  // foremost dense particle of such a bin: at t = 0 exactly the edge of the initial column or lock.
+  // Front (docs/design.md): bins of two spacings along the floor strip (y < one spacing); a bin counts when
+  // the dense particles fill more than half of its area, and the front is the edge (half a spacing ahead) of
+  // the foremost dense particle of such a bin: at t = 0 exactly the edge of the initial column or lock.
   const double bw = 2 * s_.ex;
   const PetscInt nb = std::max<PetscInt>(1, (PetscInt)std::ceil(s.lx / bw));
   std::vector<double> cnt(2 * nb, 0), gcnt(2 * nb), bx(nb, -1e300), gbx(nb);
@@ -701,7 +701,7 @@ PetscErrorCode SphMethod::Diagnose(Diagnostics *d) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-// One Vec per field over the owned particles, in one HDF5 group (PETSC_3.18_NOTES.md: the swarm's own field
+// One Vec per field over the owned particles, in one HDF5 group (docs/petsc_notes.md: the swarm's own field
 // output assumes a fixed count and a timestep sequence).
 PetscErrorCode SphMethod::WriteFields(PetscViewer h5, const char *group, bool checkpoint,
                                       std::vector<ParticleField> *extra) {
