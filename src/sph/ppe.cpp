@@ -101,32 +101,60 @@ PetscErrorCode Ppe::SetUp(const Particles &P, const PpeSystem &s) {
 }
 
 namespace {
-// A parallel AIJ matrix of n rows a rank, preallocated to dnz / onz entries a row in / outside the diagonal
-// block (*A destroyed first).
-PetscErrorCode CreateAij(MPI_Comm comm, PetscInt n, const std::vector<PetscInt> &dnz,
-                         const std::vector<PetscInt> &onz, Mat *A) {
-  PetscFunctionBeginUser;
-  PetscCall(MatDestroy(A));
-  PetscCall(MatCreate(comm, A));
-  PetscCall(MatSetSizes(*A, n, n, PETSC_DETERMINE, PETSC_DETERMINE));
-  PetscCall(MatSetType(*A, MATAIJ));
-  PetscCall(MatSeqAIJSetPreallocation(*A, 0, dnz.data()));
-  PetscCall(MatMPIAIJSetPreallocation(*A, 0, dnz.data(), 0, onz.data()));
-  PetscCall(MatSetOption(*A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
-  PetscFunctionReturn(PETSC_SUCCESS);
-}
-
 // The CSR arrays a matrix is made on (MatCreateSeqAIJWithArrays / MatCreateMPIAIJWithSplitArrays use them in
 // place): they live as long as the matrix, which a kept preconditioner's checkpoint may hold past the next
-// step.
+// step. Rows are added in order, each with its entries sorted by global column; this rank's rows are r0 ..
+// r0 + n.
 struct CsrArrays {
-  std::vector<PetscInt> di, dj, oi, oj; // the diagonal block (local columns), the rest (global columns)
+  PetscInt r0 = 0, n = 0;
+  std::vector<PetscInt> di{0}, dj, oi{0}, oj; // the diagonal block (local columns), the rest (global columns)
   std::vector<PetscScalar> da, oa;
+  // A column twice in a row (a periodic image of a neighbour) keeps the later value, as INSERT_VALUES does.
+  template <class Entries> void AddRow(const Entries &entries) {
+    PetscInt last = -1;
+    for (const auto &[c, val] : entries) {
+      const bool own = c >= r0 && c < r0 + n;
+      auto &j = own ? dj : oj;
+      auto &v = own ? da : oa;
+      const PetscInt start = own ? di.back() : oi.back();
+      if (c == last && (PetscInt)j.size() > start)
+        v.back() = val;
+      else
+        j.push_back(own ? c - r0 : c), v.push_back(val);
+      last = c;
+    }
+    di.push_back((PetscInt)dj.size()), oi.push_back((PetscInt)oj.size());
+  }
 };
 
 PetscErrorCode DestroyCsr(void *p) {
   delete static_cast<CsrArrays *>(p);
   return PETSC_SUCCESS;
+}
+
+// The matrix on csr's arrays (*A destroyed first), which it takes: they are freed with the matrix.
+PetscErrorCode MatFromCsr(MPI_Comm comm, CsrArrays *csr, Mat *A) {
+  PetscFunctionBeginUser;
+  PetscCall(MatDestroy(A));
+  PetscMPIInt size;
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  // Empty arrays still need an address.
+  for (auto *v : {&csr->dj, &csr->oj}) v->reserve(1);
+  for (auto *v : {&csr->da, &csr->oa}) v->reserve(1);
+  const PetscInt n = csr->n;
+  if (size == 1)
+    PetscCall(MatCreateSeqAIJWithArrays(comm, n, n, csr->di.data(), csr->dj.data(), csr->da.data(), A));
+  else
+    PetscCall(MatCreateMPIAIJWithSplitArrays(comm, n, n, PETSC_DETERMINE, PETSC_DETERMINE, csr->di.data(),
+                                             csr->dj.data(), csr->da.data(), csr->oi.data(), csr->oj.data(),
+                                             csr->oa.data(), A));
+  PetscContainer keep;
+  PetscCall(PetscContainerCreate(comm, &keep));
+  PetscCall(PetscContainerSetPointer(keep, csr));
+  PetscCall(PetscContainerSetUserDestroy(keep, DestroyCsr));
+  PetscCall(PetscObjectCompose((PetscObject)*A, "dcflow_csr", (PetscObject)keep));
+  PetscCall(PetscContainerDestroy(&keep));
+  PetscFunctionReturn(PETSC_SUCCESS);
 }
 } // namespace
 
@@ -138,9 +166,9 @@ PetscErrorCode DestroyCsr(void *p) {
 PetscErrorCode Ppe::Assemble(const Particles &P, const PpeSystem &s) {
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(ev_asm_, 0, 0, 0, 0));
-  const PetscInt n = P.n_own, r0 = P.row_offset;
+  const PetscInt n = P.n_own;
   auto *csr = new CsrArrays;
-  csr->di.assign(1, 0), csr->oi.assign(1, 0);
+  csr->r0 = P.row_offset, csr->n = n;
   csr->dj.reserve(s.col.size() + n), csr->da.reserve(s.col.size() + n);
   std::vector<std::pair<PetscInt, PetscScalar>> entries;
   for (PetscInt a = 0; a < n; ++a) {
@@ -148,38 +176,9 @@ PetscErrorCode Ppe::Assemble(const Particles &P, const PpeSystem &s) {
     for (PetscInt k = s.offset[a]; k < s.offset[a + 1]; ++k)
       entries.emplace_back(P.row[s.col[k]], -s.coef[k]);
     std::sort(entries.begin(), entries.end(), [](const auto &l, const auto &r) { return l.first < r.first; });
-    PetscInt last = -1; // a column twice (a periodic image of a neighbour): the later value, as INSERT_VALUES
-    for (const auto &[c, val] : entries) {
-      const bool own = c >= r0 && c < r0 + n;
-      auto &j = own ? csr->dj : csr->oj;
-      auto &v = own ? csr->da : csr->oa;
-      const PetscInt start = own ? csr->di.back() : csr->oi.back();
-      if (c == last && (PetscInt)j.size() > start)
-        v.back() = val;
-      else
-        j.push_back(own ? c - r0 : c), v.push_back(val);
-      last = c;
-    }
-    csr->di.push_back((PetscInt)csr->dj.size()), csr->oi.push_back((PetscInt)csr->oj.size());
+    csr->AddRow(entries);
   }
-  PetscCall(MatDestroy(&A_));
-  PetscMPIInt size;
-  PetscCallMPI(MPI_Comm_size(P.comm, &size));
-  // Empty arrays still need an address.
-  for (auto *v : {&csr->dj, &csr->oj}) v->reserve(1);
-  for (auto *v : {&csr->da, &csr->oa}) v->reserve(1);
-  if (size == 1)
-    PetscCall(MatCreateSeqAIJWithArrays(P.comm, n, n, csr->di.data(), csr->dj.data(), csr->da.data(), &A_));
-  else
-    PetscCall(MatCreateMPIAIJWithSplitArrays(P.comm, n, n, PETSC_DETERMINE, PETSC_DETERMINE, csr->di.data(),
-                                             csr->dj.data(), csr->da.data(), csr->oi.data(), csr->oj.data(),
-                                             csr->oa.data(), &A_));
-  PetscContainer keep;
-  PetscCall(PetscContainerCreate(P.comm, &keep));
-  PetscCall(PetscContainerSetPointer(keep, csr));
-  PetscCall(PetscContainerSetUserDestroy(keep, DestroyCsr));
-  PetscCall(PetscObjectCompose((PetscObject)A_, "dcflow_csr", (PetscObject)keep));
-  PetscCall(PetscContainerDestroy(&keep));
+  PetscCall(MatFromCsr(P.comm, csr, &A_));
   if (s.singular) {
     // The constants on the unknowns (the wall particles out of reach keep their identity rows).
     MatNullSpace ns;
@@ -384,23 +383,17 @@ PetscErrorCode Ppe::Restart(PetscViewer h5, const Particles &P) {
   PetscCall(load("cols", (PetscInt)nnz[0], &cols));
   PetscCall(load("vals", (PetscInt)nnz[0], &vals));
   PetscCall(PetscViewerHDF5PopGroup(h5));
-  const PetscInt n = P.n_own, r0 = P.row_offset;
-  std::vector<PetscInt> dnz(n, 0), onz(n, 0), c;
-  for (PetscInt a = 0, k = 0; a < n; ++a)
-    for (PetscInt e = 0; e < (PetscInt)len[a]; ++e, ++k) {
-      const PetscInt col = (PetscInt)cols[k];
-      ++(col >= r0 && col < r0 + n ? dnz[a] : onz[a]);
-    }
-  PetscCall(CreateAij(P.comm, n, dnz, onz, &Apc_));
+  // The rows as MatGetRow gave them, in column order.
+  const PetscInt n = P.n_own;
+  auto *csr = new CsrArrays;
+  csr->r0 = P.row_offset, csr->n = n;
+  std::vector<std::pair<PetscInt, PetscScalar>> entries;
   for (PetscInt a = 0, k = 0; a < n; ++a) {
-    const PetscInt row = r0 + a, m = (PetscInt)len[a];
-    c.resize(m);
-    for (PetscInt e = 0; e < m; ++e) c[e] = (PetscInt)cols[k + e];
-    PetscCall(MatSetValues(Apc_, 1, &row, m, c.data(), vals.data() + k, INSERT_VALUES));
-    k += m;
+    entries.clear();
+    for (PetscInt e = 0; e < (PetscInt)len[a]; ++e, ++k) entries.emplace_back((PetscInt)cols[k], vals[k]);
+    csr->AddRow(entries);
   }
-  PetscCall(MatAssemblyBegin(Apc_, MAT_FINAL_ASSEMBLY));
-  PetscCall(MatAssemblyEnd(Apc_, MAT_FINAL_ASSEMBLY));
+  PetscCall(MatFromCsr(P.comm, csr, &Apc_));
   PetscCall(KSPDestroy(&ksp_));
   PetscCall(PpeKspCreate(P.comm, &ksp_));
   PetscCall(KSPSetOperators(ksp_, Apc_, Apc_));
