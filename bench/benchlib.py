@@ -15,6 +15,18 @@ def machine():
     return f"{cpu}, {os.cpu_count()} cores, {platform.node()}, {time.strftime('%Y-%m-%d')}"
 
 
+def sph_speed_case(name, binary, dam_t=0.2, lock_t=6.0):
+    """dcflow options of the ISPH's two speed cases, for the build `binary` under its own tree's petsc_options/
+    (the binary's ../petsc_options, so each build runs its own defaults): "dam", the dam break at 20 000 fluid
+    particles (dx 1 mm, void above) to dam_t; "lock", the paper's lock exchange at dx 7.5 mm to lock_t."""
+    po = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(binary))), "petsc_options")
+    if name == "dam":
+        return ["-options_file", f"{po}/scenes/dam_break.opts", "-options_file", f"{po}/methods/sph.opts",
+                "-ambient_rho", "0", "-sph_dx", "0.001", "-t_end", repr(dam_t)]
+    return ["-options_file", f"{po}/scenes/lock_exchange.opts", "-options_file", f"{po}/methods/sph.opts",
+            "-sph_dx", "0.0075", "-t_end", repr(lock_t)]
+
+
 def parse(ap):
     """Parses the script's own arguments; what follows '--' is returned as extra dcflow options."""
     argv = sys.argv[1:]

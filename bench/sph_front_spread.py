@@ -16,7 +16,8 @@ bench/results/sph_front_spread[_TAG].{csv,md} with the machine line.
 """
 import argparse, csv, json, os, subprocess, sys
 import numpy as np
-from benchlib import DCFLOW, ENV, MPIEXEC, dam_front, front_distances, machine, martin_moyce, results_path, write_csv
+from benchlib import (DCFLOW, ENV, MPIEXEC, dam_front, front_distances, machine, martin_moyce, results_path,
+                      sph_speed_case, write_csv)
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -42,20 +43,11 @@ VARIANTS = [
 ]
 
 
-def case_opts(case, binary):
-    po = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(binary))), "petsc_options")
-    if case == "dam":
-        return ["-options_file", f"{po}/scenes/dam_break.opts", "-options_file", f"{po}/methods/sph.opts",
-                "-ambient_rho", "0", "-sph_dx", "0.001", "-t_end", "0.2"]
-    return ["-options_file", f"{po}/scenes/lock_exchange.opts", "-options_file", f"{po}/methods/sph.opts",
-            "-sph_dx", "0.0075", "-t_end", "6"]
-
-
 def run(case, name, build, ranks, opts):
     out = os.path.join(root, "bench", "work", f"spread_{case}_{name}")
     if not (a.reuse and os.path.isfile(os.path.join(out, "summary.json"))):
         binary = a.reference if build == "reference" else a.dcflow
-        cmd = MPIEXEC + ["-n", str(ranks), binary] + case_opts(case, binary) + opts.split() + [
+        cmd = MPIEXEC + ["-n", str(ranks), binary] + sph_speed_case(case, binary) + opts.split() + [
             "-output_dir", out, "-output_every", "1000"]
         subprocess.run(["rm", "-rf", out])
         print("spread:", " ".join(cmd), flush=True)

@@ -14,7 +14,7 @@ bench/results/sph_speedup[_TAG].{csv,md} with the machine line. With --repeat R 
 build, interleaved old/new, and the fastest counts.
 """
 import argparse, csv, json, os, resource, shutil, subprocess, sys, time
-from benchlib import DCFLOW, ENV, MPIEXEC, machine, results_path, write_csv
+from benchlib import DCFLOW, ENV, MPIEXEC, machine, results_path, sph_speed_case, write_csv
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -30,25 +30,11 @@ ap.add_argument("--opts", default="", help="extra dcflow options for this build 
 a = ap.parse_args()
 
 
-def tree(binary):
-    """The source tree a build belongs to: its build folder's parent."""
-    return os.path.dirname(os.path.dirname(os.path.abspath(binary)))
-
-
-def case_opts(name, binary):
-    po = os.path.join(tree(binary), "petsc_options")
-    if name == "dam":
-        return ["-options_file", f"{po}/scenes/dam_break.opts", "-options_file", f"{po}/methods/sph.opts",
-                "-ambient_rho", "0", "-sph_dx", "0.001", "-t_end", repr(a.dam_t)]
-    return ["-options_file", f"{po}/scenes/lock_exchange.opts", "-options_file", f"{po}/methods/sph.opts",
-            "-sph_dx", "0.0075", "-t_end", repr(a.lock_t)]
-
-
 def run(name, which, binary, rep):
     out = os.path.join(root, "bench", "work", f"speedup_{name}_{which}_{rep}")
     extra = a.opts.split() if which == "this" else []
     shutil.rmtree(out, ignore_errors=True)  # a fresh folder (older builds have no -output_overwrite)
-    cmd = MPIEXEC + ["-n", str(a.ranks), binary] + case_opts(name, binary) + extra + [
+    cmd = MPIEXEC + ["-n", str(a.ranks), binary] + sph_speed_case(name, binary, a.dam_t, a.lock_t) + extra + [
         "-output_dir", out, "-output_every", "1000"]
     print("bench:", " ".join(cmd), flush=True)
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
