@@ -70,14 +70,16 @@ for name in a.cases.split(","):
     ref["speedup"], ref["front_change"] = 1.0, 0.0
     results += [ref, new]
 
-header = ["case", "build", "ranks", "t", "steps", "particles", "wall_s", "cpu_s", "cpu_per_sim_s", "steps_per_sim_s",
-          "us_per_particle_step", "ppe_its", "front_x", "speedup", "front_change"]
-write_csv(results_path("sph_speedup", a.tag) + ".csv", results, header)
+columns = ["case", "build", "ranks", "t", "steps", "particles", "wall_s", "cpu_s", "cpu_per_sim_s", "steps_per_sim_s",
+           "us_per_particle_step", "ppe_its", "front_x", "speedup", "front_change"]
+command = (f"bench/sph_speedup.py --reference {a.reference} --ranks {a.ranks} --dam-t {a.dam_t:g} --lock-t {a.lock_t:g} "
+           f"--repeat {a.repeat}" + (f" --opts '{a.opts}'" if a.opts else ""))
+write_csv(results_path("sph_speedup", a.tag) + ".csv", [{k: r[k] for k in columns} for r in results],
+          [machine(), command])
 label = {"dam": f"dam break, dx 1 mm, void above, to t = {a.dam_t:g} s",
          "lock": f"lock exchange, dx 7.5 mm, to t = {a.lock_t:g} s"}
 with open(results_path("sph_speedup", a.tag) + ".md", "w") as f:
-    f.write(f"{machine()}. `bench/sph_speedup.py --reference {a.reference} --ranks {a.ranks} --dam-t {a.dam_t:g} "
-            f"--lock-t {a.lock_t:g} --repeat {a.repeat}" + (f" --opts '{a.opts}'" if a.opts else "") + "`; each build with its own methods/sph.opts; CPU = user + "
+    f.write(f"{machine()}. `{command}`; each build with its own methods/sph.opts; CPU = user + "
             f"system time of all ranks; fastest of {a.repeat}.\n\n")
     f.write("| case | build | steps | particles | CPU [s] | CPU s per simulated s | steps per simulated s | "
             "µs per particle-step | PPE its | front [m] | speed-up | front change |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n")
