@@ -10,7 +10,8 @@ The help text is the one source: the unit is the first [..] of an option's text,
 "paper:" (or "paper's ...:") there, the values those after "(choose one of)". The PETSc solver options of the
 ppe_ and mom_ prefixes are PETSc's own (their -help, and the KSP and PC manual pages).
 """
-import argparse, os, re, subprocess, sys
+import argparse, os, re, subprocess
+from generated import check_or_write
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -76,14 +77,5 @@ for title, opts in sections:
     out.append("")
 new = "\n".join(out)
 n = sum(len(o) for _, o in sections)
-if a.check:
-    old = open(a.out).read() if os.path.isfile(a.out) else ""
-    if old != new:
-        print(f"FAIL: {a.out} differs from `dcflow -help`: run scripts/options.py")
-        print("0 passed, 1 failed")
-        sys.exit(1)
-    print(f"{n} options in {len(sections)} sections, {a.out} up to date")
-    print("1 passed, 0 failed")
-else:
-    open(a.out, "w").write(new)
-    print(f"options: {a.out} written ({n} options in {len(sections)} sections)")
+check_or_write(a.out, new, a.check, "`dcflow -help`", "scripts/options.py",
+               f"{n} options in {len(sections)} sections")
