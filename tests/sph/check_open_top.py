@@ -10,7 +10,6 @@ top by 10 % at least (otherwise the test shows nothing about the walls above it)
 snapshot may stand outside the side walls, 0 <= x <= LX.
 """
 import json, os, sys
-import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 from dctest import check_args, check_parser, fail, ok, particle_snapshots, read_diag, run  # noqa: E402
