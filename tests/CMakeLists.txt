@@ -102,6 +102,13 @@ cli_error(zero_cells 1 "-les_nx 0" ${LOCK} -les_nx 0)
 cli_error(region_outside 1 "-dense_region: box 0,0,3,0.2 lies outside the domain" ${LOCK} -dense_region 0,0,3,0.2)
 cli_error(ellipse_outside 1 "option -dense_ellipse: ellipse 0.8,0.8,0.9,0.2 lies outside the domain"
           -options_file ${OPTS}/scenes/oscillating_drop.opts -dense_ellipse 0.8,0.8,0.9,0.2)
+cli_error(periodic_gravity_y 1 "option -bc_bottom periodic: effect gravity acts along -y"
+          ${LOCK} -bc_bottom periodic -bc_top periodic)
+cli_error(taylor_green_mixed 1 "option -initial_flow taylor_green: needs -bc_bottom periodic like -bc_left \\(is slip\\)"
+          -options_file ${OPTS}/scenes/taylor_green_periodic.opts -bc_bottom slip -bc_top slip)
+cli_error(ellipse_periodic_wide 1 "option -dense_ellipse: ellipse 0.8,0.8,0.9,0.2 lies outside the domain"
+          -options_file ${OPTS}/scenes/oscillating_drop.opts -bc_left periodic -bc_right periodic
+          -dense_ellipse 0.8,0.8,0.9,0.2)
 cli_error(ellipse_count 1 "option -dense_ellipse: needs 4 numbers per ellipse cx,cy,rx,ry \\(got 3 numbers\\)"
           -options_file ${OPTS}/scenes/oscillating_drop.opts -dense_ellipse 0.8,0.8,0.2)
 cli_error(region_swapped 1 "-dense_region: box 0.3,0,0.1,0.2 needs x0 < x1" ${LOCK} -dense_region 0.3,0,0.1,0.2)
@@ -262,7 +269,7 @@ foreach(n 1 2)
   endif()
   dcflow_test(scene_walk_sph_n${n} "${l}" ${DCFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scene_walk.py ${DCFLOW}
               "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/scene_walk_sph_n${n} -n ${n} --method sph
-              --)
+              --not-provided taylor_green_periodic --)
   dcflow_test(scene_walk_les_n${n} "${l}" ${DCFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scene_walk.py ${DCFLOW}
               "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/scene_walk_les_n${n} -n ${n} --method les
               --not-provided hydrostatic_tank,poiseuille --)

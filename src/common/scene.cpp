@@ -16,12 +16,26 @@ const char *SideName(int side) {
 }
 
 bool Scene::InDense(PetscReal x, PetscReal y) const {
-  for (const auto &b : dense_regions)
-    if (b.Contains(x, y)) return true;
-  for (const auto &c : dense_circles)
-    if (c.Contains(x, y)) return true;
+  // Across a periodic pair of sides a shape wraps: the point's images one period away count too.
+  const int ni = PeriodicX() ? 1 : 0, nj = PeriodicY() ? 1 : 0;
+  for (int dj = -nj; dj <= nj; ++dj)
+    for (int di = -ni; di <= ni; ++di) {
+      const PetscReal xi = x + di * lx, yj = y + dj * ly;
+      for (const auto &b : dense_regions)
+        if (b.Contains(xi, yj)) return true;
+      for (const auto &c : dense_circles)
+        if (c.Contains(xi, yj)) return true;
+    }
   return false;
 }
+
+namespace {
+// Whether [c - r, c + r] fits in [0, L]: inside it, or, along a periodic direction, centred inside it and no
+// longer than a period (the part past a side wraps to the other).
+bool Fits(double c, double r, double L, bool periodic) {
+  return periodic ? c >= 0 && c <= L && 2 * r <= L : c - r >= 0 && c + r <= L;
+}
+} // namespace
 
 PetscErrorCode SceneFromOptions(Scene *s) {
   static const char *reals[] = {"-domain_lx",       "-domain_ly",   "-gravity",      "-dense_rho",
@@ -56,7 +70,7 @@ PetscErrorCode SceneFromOptions(Scene *s) {
     PetscCall(PetscSNPrintf(opt, sizeof opt, "-bc_%s", side_names[k]));
     PetscCall(PetscSNPrintf(help, sizeof help,
                             "Boundary on the %s side: wall (no-slip), slip (free-slip/symmetry), outflow "
-                            "(convective), open (free surface), periodic (left and right together)",
+                            "(convective), open (free surface), periodic (with the opposite side)",
                             side_names[k]));
     PetscCall(PetscOptionsEList(opt, help, "", bc_names, 5, bc_names[bc[k]], &bc[k], NULL));
   }
@@ -99,9 +113,10 @@ PetscErrorCode SceneFromOptions(Scene *s) {
   PetscCall(PetscOptionsReal("-t_end", "End time [s]", "", s->t_end, &s->t_end, &set_tend));
   PetscCall(PetscOptionsReal("-length_scale", "Length scale H [m] (default: height of the dense region)", "",
                              H, &H, &set_H));
-  PetscCall(PetscOptionsEList("-initial_flow",
-                              "Initial velocity: none (rest), taylor_green (square box, slip walls)", "",
-                              flow_names, 2, flow_names[flow], &flow, NULL));
+  PetscCall(PetscOptionsEList(
+      "-initial_flow",
+      "Initial velocity: none (rest), taylor_green (square box, slip walls or periodic sides)", "",
+      flow_names, 2, flow_names[flow], &flow, NULL));
   PetscCall(PetscOptionsReal("-initial_flow_u0", "Velocity scale U0 of the initial flow [m/s]", "",
                              s->initial_u0, &s->initial_u0, &set_u0));
   PetscOptionsEnd();
@@ -155,13 +170,11 @@ PetscErrorCode SceneFromOptions(Scene *s) {
                  "-effects)");
   } else
     s->gravity = s->gravity_x = 0;
-  // Periodic boundaries pair up: left with right (the only periodic direction).
-  DcCheckInput((s->bc[Left] == Bc::Periodic) == (s->bc[Right] == Bc::Periodic),
-               "options -bc_left %s and -bc_right %s: periodic needs both sides periodic",
-               bc_names[(int)s->bc[Left]], bc_names[(int)s->bc[Right]]);
-  for (int k : {(int)Bottom, (int)Top})
-    DcCheckInput(s->bc[k] != Bc::Periodic,
-                 "option -bc_%s periodic: only the left and right sides can be periodic", side_names[k]);
+  // Periodic boundaries pair up: left with right, bottom with top (which pairs a method provides, it checks).
+  for (int k : {(int)Left, (int)Bottom})
+    DcCheckInput((s->bc[k] == Bc::Periodic) == (s->bc[k + 1] == Bc::Periodic),
+                 "options -bc_%s %s and -bc_%s %s: periodic needs both sides periodic", side_names[k],
+                 bc_names[(int)s->bc[k]], side_names[k + 1], bc_names[(int)s->bc[k + 1]]);
   if (s->effects.Has("surface_tension")) PetscCall(OptionRequirePositive("-surface_tension_sigma", s->sigma));
   if (s->effects.Has("diffusion")) PetscCall(OptionRequirePositive("-diffusion_kappa", s->kappa));
 
@@ -202,9 +215,14 @@ PetscErrorCode SceneFromOptions(Scene *s) {
         std::fabs(s->lx - s->ly) <= 1e-12 * s->lx,
         "option -initial_flow taylor_green: needs a square domain (-domain_lx %.6g, -domain_ly %.6g)",
         (double)s->lx, (double)s->ly);
+    // Slip walls are the symmetry lines of one vortex (k = pi / L); periodic sides hold a period of four
+    // (k = 2 pi / L; Scene::TaylorGreenK).
+    const Bc kind = s->bc[0] == Bc::Periodic ? Bc::Periodic : Bc::Slip;
     for (int k = 0; k < 4; ++k)
-      DcCheckInput(s->bc[k] == Bc::Slip, "option -initial_flow taylor_green: needs -bc_%s slip (is %s)",
-                   side_names[k], bc_names[(int)s->bc[k]]);
+      DcCheckInput(s->bc[k] == kind,
+                   "option -initial_flow taylor_green: needs -bc_%s %s like -bc_left (is %s): slip walls or "
+                   "periodic sides all round",
+                   side_names[k], bc_names[(int)kind], bc_names[(int)s->bc[k]]);
     PetscCall(OptionRequirePositive("-initial_flow_u0", s->initial_u0));
   } else
     DcCheckInput(!set_u0, "option -initial_flow_u0 needs -initial_flow taylor_green");
@@ -215,9 +233,11 @@ PetscErrorCode SceneFromOptions(Scene *s) {
     for (PetscInt k = 0; k < ncircle; k += 3) {
       Circle c{circle[k], circle[k + 1], circle[k + 2], circle[k + 2]};
       DcCheckInput(c.r > 0, "option -dense_circle: radius %.6g must be > 0", (double)c.r);
-      DcCheckInput(c.cx - c.r >= 0 && c.cy - c.r >= 0 && c.cx + c.r <= s->lx && c.cy + c.r <= s->ly,
-                   "option -dense_circle: disc %.6g,%.6g,%.6g lies outside the domain [0,%.6g]x[0,%.6g]",
-                   (double)c.cx, (double)c.cy, (double)c.r, (double)s->lx, (double)s->ly);
+      DcCheckInput(
+          Fits(c.cx, c.r, s->lx, s->PeriodicX()) && Fits(c.cy, c.r, s->ly, s->PeriodicY()),
+          "option -dense_circle: disc %.6g,%.6g,%.6g lies outside the domain [0,%.6g]x[0,%.6g] (across "
+          "a periodic side: centre inside, diameter at most the period)",
+          (double)c.cx, (double)c.cy, (double)c.r, (double)s->lx, (double)s->ly);
       s->dense_circles.push_back(c);
     }
   }
@@ -230,8 +250,9 @@ PetscErrorCode SceneFromOptions(Scene *s) {
       DcCheckInput(c.r > 0 && c.ry > 0, "option -dense_ellipse: semi-axes %.6g,%.6g must be > 0", (double)c.r,
                    (double)c.ry);
       DcCheckInput(
-          c.cx - c.r >= 0 && c.cy - c.ry >= 0 && c.cx + c.r <= s->lx && c.cy + c.ry <= s->ly,
-          "option -dense_ellipse: ellipse %.6g,%.6g,%.6g,%.6g lies outside the domain [0,%.6g]x[0,%.6g]",
+          Fits(c.cx, c.r, s->lx, s->PeriodicX()) && Fits(c.cy, c.ry, s->ly, s->PeriodicY()),
+          "option -dense_ellipse: ellipse %.6g,%.6g,%.6g,%.6g lies outside the domain [0,%.6g]x[0,%.6g] "
+          "(across a periodic side: centre inside, axis at most the period)",
           (double)c.cx, (double)c.cy, (double)c.r, (double)c.ry, (double)s->lx, (double)s->ly);
       s->dense_circles.push_back(c);
     }

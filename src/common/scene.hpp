@@ -5,6 +5,7 @@
 #include "common/checkpoint.hpp"
 #include "common/effects.hpp"
 #include <array>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,10 @@ struct Scene {
 
   bool Void() const { return ambient.rho == 0; }
   bool PeriodicX() const { return bc[Left] == Bc::Periodic; }
+  bool PeriodicY() const { return bc[Bottom] == Bc::Periodic; }
+  // Wavenumber of -initial_flow taylor_green: one vortex between slip walls, a period of four between
+  // periodic sides.
+  double TaylorGreenK() const { return (PeriodicX() ? 2 : 1) * M_PI / lx; }
   bool TwoPhase() const { return effects.Has("interface") || effects.Has("diffusion"); }
   // Dense fraction (0 or 1) at a point: inside any dense region.
   bool InDense(PetscReal x, PetscReal y) const;

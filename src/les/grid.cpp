@@ -8,14 +8,18 @@ PetscErrorCode LesGrid::Create(const Scene &s, PetscInt nx_, PetscInt ny_) {
   PetscFunctionBeginUser;
   nx = nx_, ny = ny_, lx = s.lx, ly = s.ly, dx = s.lx / nx, dy = s.ly / ny, bc = s.bc;
   sw = s.effects.Has("surface_tension") ? 3 : 2;
-  PetscCall(DMDACreate2d(PETSC_COMM_WORLD, DM_BOUNDARY_GHOSTED, DM_BOUNDARY_GHOSTED, DMDA_STENCIL_BOX, nx, ny,
-                         PETSC_DECIDE, PETSC_DECIDE, 1, sw, NULL, NULL, &da));
+  periodic[0] = bc[Left] == Bc::Periodic, periodic[1] = bc[Bottom] == Bc::Periodic;
+  const DMBoundaryType bx = periodic[0] ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_GHOSTED,
+                       by = periodic[1] ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_GHOSTED;
+  PetscCall(DMDACreate2d(PETSC_COMM_WORLD, bx, by, DMDA_STENCIL_BOX, nx, ny, PETSC_DECIDE, PETSC_DECIDE, 1,
+                         sw, NULL, NULL, &da));
   PetscCall(DMSetUp(da));
   PetscCall(DMDASetUniformCoordinates(da, 0.5 * dx, lx - 0.5 * dx, 0.5 * dy, ly - 0.5 * dy, 0, 0));
   PetscCall(DMDAGetCorners(da, &xs, &ys, NULL, &xm, &ym, NULL));
   PetscCall(DMDAGetInfo(da, NULL, NULL, NULL, NULL, &px, &py, NULL, NULL, NULL, NULL, NULL, NULL, NULL));
   PetscCall(DMDAGetOwnershipRanges(da, &lx_own, &ly_own, NULL));
-  PetscCall(DMDACreate2d(PETSC_COMM_WORLD, DM_BOUNDARY_NONE, DM_BOUNDARY_NONE, DMDA_STENCIL_STAR, nx, ny, px,
+  PetscCall(DMDACreate2d(PETSC_COMM_WORLD, periodic[0] ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_NONE,
+                         periodic[1] ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_NONE, DMDA_STENCIL_STAR, nx, ny, px,
                          py, 1, 1, lx_own, ly_own, &dap));
   PetscCall(DMSetUp(dap));
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -48,7 +52,7 @@ PetscErrorCode LesGrid::FillVelocityGhosts(Vec U, Vec V, Vec Ul, Vec Vl) const {
   }
   const PetscInt i0 = gxs, i1 = gxs + gxm, j0 = gys, j1 = gys + gym;
   // x sides (rows of owned j plus ghosts are handled after the y sides fill their corners consistently).
-  for (PetscInt j = j0; j < j1; ++j) {
+  for (PetscInt j = j0; j < j1 && !periodic[0]; ++j) {
     if (xs == 0) {
       // u(0) is the wall face; its mirror images carry -u (normal component).
       const bool out = bc[Left] == Bc::Outflow;
@@ -73,7 +77,7 @@ PetscErrorCode LesGrid::FillVelocityGhosts(Vec U, Vec V, Vec Ul, Vec Vl) const {
       v[j][nx + 1] = out ? v[j][nx - 1] : s * v[j][nx - 2];
     }
   }
-  for (PetscInt i = i0; i < i1; ++i) {
+  for (PetscInt i = i0; i < i1 && !periodic[1]; ++i) {
     if (ys == 0) {
       const bool out = bc[Bottom] == Bc::Outflow;
       if (!out) v[0][i] = 0;
@@ -111,17 +115,30 @@ PetscErrorCode LesGrid::FillScalarGhosts(Vec S, Vec Sl) const {
   PetscCall(DMGlobalToLocal(da, S, INSERT_VALUES, Sl));
   PetscCall(DMDAGetGhostCorners(da, &gxs, &gys, NULL, &gxm, &gym, NULL));
   PetscCall(DMDAVecGetArray(da, Sl, &s));
-  for (PetscInt j = gys; j < gys + gym; ++j)
+  for (PetscInt j = gys; j < gys + gym && !periodic[0]; ++j)
     for (PetscInt k = 1; k <= sw; ++k) {
       if (xs == 0) s[j][-k] = s[j][k - 1];
       if (xs + xm == nx) s[j][nx - 1 + k] = s[j][nx - k];
     }
-  for (PetscInt i = gxs; i < gxs + gxm; ++i)
+  for (PetscInt i = gxs; i < gxs + gxm && !periodic[1]; ++i)
     for (PetscInt k = 1; k <= sw; ++k) {
       if (ys == 0) s[-k][i] = s[k - 1][i];
       if (ys + ym == ny) s[ny - 1 + k][i] = s[ny - k][i];
     }
   PetscCall(DMDAVecRestoreArray(da, Sl, &s));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode LesGrid::OwnedToGlobal(Vec Sl, Vec S) const {
+  const PetscScalar **l;
+  PetscScalar **s;
+  PetscFunctionBeginUser;
+  PetscCall(DMDAVecGetArrayRead(da, Sl, &l));
+  PetscCall(DMDAVecGetArray(da, S, &s));
+  for (PetscInt j = ys; j < ys + ym; ++j)
+    for (PetscInt i = xs; i < xs + xm; ++i) s[j][i] = l[j][i];
+  PetscCall(DMDAVecRestoreArray(da, S, &s));
+  PetscCall(DMDAVecRestoreArrayRead(da, Sl, &l));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

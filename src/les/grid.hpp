@@ -7,7 +7,10 @@
 //   v(i,j) = y-velocity on the BOTTOM face of cell j (y = j dy),      face ny is the top boundary;
 //   scalars (p, f, rho, mu) at cell centres.
 // Boundary values live in the ghost cells of local vectors (DM_BOUNDARY_GHOSTED, stencil width 2), filled by
-// FillVelocityGhosts / FillScalarGhosts from the scene's boundary kinds.
+// FillVelocityGhosts / FillScalarGhosts from the scene's boundary kinds. A periodic pair of sides is a
+// DM_BOUNDARY_PERIODIC direction instead: DMGlobalToLocal fills those ghosts from the opposite side, the face
+// on the low side (u(0, j) or v(i, 0)) is an ordinary interior face, and the high boundary face (u(nx, j),
+// v(i, ny)) is the same face, seen as a ghost.
 #pragma once
 #include "common/scene.hpp"
 #include <petscdmda.h>
@@ -21,6 +24,7 @@ struct LesGrid {
   PetscInt sw = 2; // ghost width: 2, or 3 with surface tension (the 7-cell height-function columns)
   PetscReal dx = 0, dy = 0, lx = 0, ly = 0;
   std::array<Bc, 4> bc{};
+  bool periodic[2] = {false, false}; // x (left/right), y (bottom/top)
   // Convective outflow: the outlet velocities on the right, u(nx, j), in column nx-1 of Ubl[0], and on the
   // top, v(i, ny), in row ny-1 of Ubl[1] (ghosted cell vectors set by the method's outflow condition, read by
   // FillVelocityGhosts). Left and bottom outlets are the stored faces u(0, j), v(i, 0) themselves.
@@ -33,6 +37,9 @@ struct LesGrid {
   PetscErrorCode FillVelocityGhosts(Vec U, Vec V, Vec Ul, Vec Vl) const;
   // Zero-gradient ghosts for a cell-centred scalar.
   PetscErrorCode FillScalarGhosts(Vec S, Vec Sl) const;
+  // The owned part of a ghosted local vector into a global one (DMLocalToGlobal refuses INSERT_VALUES on a
+  // periodic DMDA, whose ghosts alias owned entries).
+  PetscErrorCode OwnedToGlobal(Vec Sl, Vec S) const;
   PetscReal Xc(PetscInt i) const { return (i + 0.5) * dx; }
   PetscReal Yc(PetscInt j) const { return (j + 0.5) * dy; }
 };

@@ -198,9 +198,9 @@ PetscErrorCode LesMethod::SetUp(const Scene &scene) {
                  "option -bc_%s %s: method les provides wall, slip and outflow (an open free surface is the "
                  "interface with a light ambient fluid, e.g. air)",
                  SideName(k), BcName(scene.bc[k]));
-  DcCheckInput(!scene.PeriodicX(),
-               "option -bc_left periodic: method les provides wall, slip and outflow boundaries (periodic: "
-               "method sph only, yet)");
+  DcCheckInput(!scene.PeriodicY() || !scene.effects.Has("gravity"),
+               "option -bc_bottom periodic: effect gravity acts along -y, and a column periodic in y has no "
+               "floor to carry the weight (drop gravity from -effects, or make bottom and top walls)");
   DcCheckInput(
       scene.gravity_x == 0,
       "option -gravity_x %.6g: method les has gravity along -y only (yet); -gravity_x is method sph's",
@@ -289,13 +289,14 @@ PetscErrorCode LesMethod::Destroy() {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-// Face velocities from differences of the stream function psi = (U0 L/pi) sin(pi x/L) sin(pi y/L) at the cell
-// corners (u = dpsi/dy, v = -dpsi/dx): discretely solenoidal, and second-order accurate face averages.
+// Face velocities from differences of the stream function psi = (U0 / k) sin(k x) sin(k y) at the cell
+// corners (k = pi / L between slip walls, 2 pi / L between periodic sides) (u = dpsi/dy, v = -dpsi/dx):
+// discretely solenoidal, and second-order accurate face averages.
 PetscErrorCode LesMethod::InitialTaylorGreen() {
   PetscScalar **u, **v;
   PetscFunctionBeginUser;
   const LesGrid &g = s_.g;
-  const double L = g.lx, U0 = s_.scene->initial_u0, k = PETSC_PI / L;
+  const double U0 = s_.scene->initial_u0, k = s_.scene->TaylorGreenK();
   auto psi = [&](double x, double y) { return U0 / k * std::sin(k * x) * std::sin(k * y); };
   PetscCall(DMDAVecGetArray(g.da, s_.U, &u));
   PetscCall(DMDAVecGetArray(g.da, s_.V, &v));
@@ -692,7 +693,7 @@ PetscErrorCode LesMethod::WriteSnapshot(PetscViewer h5, const std::string &name,
   PetscCall(WriteFileInfo(h5, Name(), *s_.scene));
   PetscCall(VecView(Xy_, h5));
   // rho from the ghosted cell density (owned part), then the rest.
-  PetscCall(DMLocalToGlobal(g.da, s_.RHOl, INSERT_VALUES, W_));
+  PetscCall(g.OwnedToGlobal(s_.RHOl, W_));
   PetscCall(PetscObjectSetName((PetscObject)W_, "rho"));
   PetscCall(VecView(W_, h5));
   if (phase_)

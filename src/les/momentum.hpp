@@ -30,10 +30,10 @@ inline double CornerViscosity(const PetscScalar *const *mu, PetscInt i, PetscInt
 PetscErrorCode MaxRate(const LesGrid &g, Vec Ul, Vec Vl, PetscReal *rate);
 // Whether the face of u(i,j) / v(i,j) is a boundary face with a fixed normal velocity.
 inline bool UFixed(const LesGrid &g, PetscInt i) {
-  return i == 0 && g.bc[Left] != Bc::Outflow;
+  return i == 0 && g.bc[Left] != Bc::Outflow && !g.periodic[0];
 }
 inline bool VFixed(const LesGrid &g, PetscInt j) {
-  return j == 0 && g.bc[Bottom] != Bc::Outflow;
+  return j == 0 && g.bc[Bottom] != Bc::Outflow && !g.periodic[1];
 }
 
 } // namespace dcflow

@@ -35,10 +35,11 @@ struct DaNumbering {
 PetscErrorCode Prolongation(DM fine, DM coarse, Mat *P) {
   DaNumbering f, c;
   PetscInt xs, ys, xm, ym, mc, nc, mf, nf, cxm, cym;
+  DMBoundaryType bx, by;
   PetscFunctionBeginUser;
   PetscCall(f.Init(fine));
   PetscCall(c.Init(coarse));
-  PetscCall(DMDAGetInfo(fine, NULL, &mf, &nf, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL));
+  PetscCall(DMDAGetInfo(fine, NULL, &mf, &nf, NULL, NULL, NULL, NULL, NULL, NULL, &bx, &by, NULL, NULL));
   PetscCall(DMDAGetInfo(coarse, NULL, &mc, &nc, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL));
   PetscCheck(mf == 2 * mc && nf == 2 * nc, PETSC_COMM_WORLD, PETSC_ERR_PLIB,
              "coarse grid %d x %d is not half of %d x %d", (int)mc, (int)nc, (int)mf, (int)nf);
@@ -53,10 +54,11 @@ PetscErrorCode Prolongation(DM fine, DM coarse, Mat *P) {
   for (PetscInt j = ys; j < ys + ym; ++j)
     for (PetscInt i = xs; i < xs + xm; ++i) {
       const PetscInt I = i / 2, J = j / 2;
-      // The coarse neighbour on the fine cell's side of the parent's centre; at a wall, the parent itself.
+      // The coarse neighbour on the fine cell's side of the parent's centre; at a wall, the parent itself;
+      // across a periodic side, the cell on the other side.
       PetscInt I2 = i % 2 ? I + 1 : I - 1, J2 = j % 2 ? J + 1 : J - 1;
-      if (I2 < 0 || I2 >= mc) I2 = I;
-      if (J2 < 0 || J2 >= nc) J2 = J;
+      if (I2 < 0 || I2 >= mc) I2 = bx == DM_BOUNDARY_PERIODIC ? (I2 + mc) % mc : I;
+      if (J2 < 0 || J2 >= nc) J2 = by == DM_BOUNDARY_PERIODIC ? (J2 + nc) % nc : J;
       const PetscInt row = f.Index(i, j);
       const PetscInt cols[4] = {c.Index(I, J), c.Index(I2, J), c.Index(I, J2), c.Index(I2, J2)};
       const PetscScalar w[4] = {9.0 / 16, 3.0 / 16, 3.0 / 16, 1.0 / 16};

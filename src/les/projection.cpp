@@ -77,6 +77,7 @@ PetscErrorCode Projection::Assemble(const LesGrid &g, Vec RHOl) {
   PetscCall(MatZeroEntries(A_));
   PetscCall(DMDAVecGetArrayRead(g.da, RHOl, &rho));
   const double ax = 1 / (g.dx * g.dx), ay = 1 / (g.dy * g.dy);
+  const bool px = g.periodic[0], py = g.periodic[1];
   for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
     for (PetscInt i = g.xs; i < g.xs + g.xm; ++i) {
       MatStencil row = {0, j, i, 0}, col[5];
@@ -88,10 +89,12 @@ PetscErrorCode Projection::Assemble(const LesGrid &g, Vec RHOl) {
         val[n++] = -w;
         diag += w;
       };
-      if (i > 0) link(i - 1, j, ax * 2 / (rho[j][i] + rho[j][i - 1]));
-      if (i < g.nx - 1) link(i + 1, j, ax * 2 / (rho[j][i] + rho[j][i + 1]));
-      if (j > 0) link(i, j - 1, ay * 2 / (rho[j][i] + rho[j - 1][i]));
-      if (j < g.ny - 1) link(i, j + 1, ay * 2 / (rho[j][i] + rho[j + 1][i]));
+      // A wall side has no neighbour (zero normal gradient); a periodic one wraps (the stencil's -1 and nx
+      // are the periodic DMDA's ghosts).
+      if (i > 0 || px) link(i - 1, j, ax * 2 / (rho[j][i] + rho[j][i - 1]));
+      if (i < g.nx - 1 || px) link(i + 1, j, ax * 2 / (rho[j][i] + rho[j][i + 1]));
+      if (j > 0 || py) link(i, j - 1, ay * 2 / (rho[j][i] + rho[j - 1][i]));
+      if (j < g.ny - 1 || py) link(i, j + 1, ay * 2 / (rho[j][i] + rho[j + 1][i]));
       col[n] = row;
       val[n++] = diag;
       PetscCall(MatSetValuesStencil(A_, 1, &row, n, col, val, INSERT_VALUES));
@@ -163,7 +166,7 @@ PetscErrorCode Projection::Project(const LesGrid &g, Vec RHOl, PetscReal coef, V
   PetscCall(VecCopy(x_, P));
   PetscCall(g.FillScalarGhosts(P, Pl));
 
-  // Correct the interior faces.
+  // Correct the interior faces (on a periodic side, the low boundary face too: it is interior).
   PetscCall(DMDAVecGetArrayRead(g.da, Pl, &p));
   PetscCall(DMDAVecGetArrayRead(g.da, RHOl, &rho));
   PetscCall(DMDAVecGetArray(g.da, Us, &us));
@@ -171,8 +174,10 @@ PetscErrorCode Projection::Project(const LesGrid &g, Vec RHOl, PetscReal coef, V
   const double k = 1 / coef;
   for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
     for (PetscInt i = g.xs; i < g.xs + g.xm; ++i) {
-      if (i > 0) us[j][i] -= k * 2 / (rho[j][i] + rho[j][i - 1]) * (p[j][i] - p[j][i - 1]) / g.dx;
-      if (j > 0) vs[j][i] -= k * 2 / (rho[j][i] + rho[j - 1][i]) * (p[j][i] - p[j - 1][i]) / g.dy;
+      if (i > 0 || g.periodic[0])
+        us[j][i] -= k * 2 / (rho[j][i] + rho[j][i - 1]) * (p[j][i] - p[j][i - 1]) / g.dx;
+      if (j > 0 || g.periodic[1])
+        vs[j][i] -= k * 2 / (rho[j][i] + rho[j - 1][i]) * (p[j][i] - p[j - 1][i]) / g.dy;
     }
   PetscCall(DMDAVecRestoreArray(g.da, Vs, &vs));
   PetscCall(DMDAVecRestoreArray(g.da, Us, &us));
@@ -192,7 +197,7 @@ PetscErrorCode Projection::Checkpoint(const LesGrid &g, PetscViewer h5) {
   if (have_pc_) {
     Vec w;
     PetscCall(DMGetGlobalVector(g.da, &w));
-    PetscCall(DMLocalToGlobal(g.da, rho_pc_, INSERT_VALUES, w));
+    PetscCall(g.OwnedToGlobal(rho_pc_, w));
     PetscCall(PetscObjectSetName((PetscObject)w, "ppe_pc_rho"));
     PetscCall(VecView(w, h5));
     PetscCall(DMRestoreGlobalVector(g.da, &w));

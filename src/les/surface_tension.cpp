@@ -133,12 +133,12 @@ PetscErrorCode SurfaceTension::BodyForce(LesState &s, PetscReal k, Vec Us, Vec V
   const double sig = s.scene->sigma;
   for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
     for (PetscInt i = g.xs; i < g.xs + g.xm; ++i) {
-      if (!UFixed(g, i) && i > 0) {
+      if (!UFixed(g, i) && (i > 0 || g.periodic[0])) {
         const double df = f[j][i] - f[j][i - 1];
         if (df != 0)
           us[j][i] += k * sig * face(kap[j][i - 1], kap[j][i]) * df / g.dx * 2 / (rho[j][i] + rho[j][i - 1]);
       }
-      if (!VFixed(g, j) && j > 0) {
+      if (!VFixed(g, j) && (j > 0 || g.periodic[1])) {
         const double df = f[j][i] - f[j - 1][i];
         if (df != 0)
           vs[j][i] += k * sig * face(kap[j - 1][i], kap[j][i]) * df / g.dy * 2 / (rho[j][i] + rho[j - 1][i]);

@@ -48,6 +48,7 @@ PetscErrorCode ImplicitViscous::Assemble(const LesGrid &g, Vec MUl, Vec RHOl, Pe
   if (g.bc[Right] == Bc::Outflow) PetscCall(DMDAVecGetArrayRead(g.da, g.Ubl[0], &ub));
   if (g.bc[Top] == Bc::Outflow) PetscCall(DMDAVecGetArrayRead(g.da, g.Ubl[1], &vb));
   const double idx2 = 1 / (g.dx * g.dx), idy2 = 1 / (g.dy * g.dy);
+  const bool px = g.periodic[0], py = g.periodic[1]; // a periodic side's neighbours wrap (the DMDA's ghosts)
   auto cmu = [&](PetscInt i, PetscInt j) { return CornerViscosity(mu, i, j, harmonic_); };
   for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
     for (PetscInt i = g.xs; i < g.xs + g.xm; ++i) {
@@ -74,32 +75,32 @@ PetscErrorCode ImplicitViscous::Assemble(const LesGrid &g, Vec MUl, Vec RHOl, Pe
       // Neighbours along x.
       auto tangential = [&](Bc bc) { return bc == Bc::Wall ? 1.0 : -1.0; }; // ghost = -u (no-slip) or +u
       if (comp == 0) {
-        if (i + 1 < g.nx)
+        if (i + 1 < g.nx || px)
           col[n] = {0, j, i + 1, 0}, val[n++] = -we;
         else if (ub)
           b[j][i] += we * ub[j][g.nx - 1]; // the outlet face value; a wall face has u = 0
-        if (i - 1 > 0 || (i - 1 == 0 && !UFixed(g, 0))) col[n] = {0, j, i - 1, 0}, val[n++] = -ww;
-        if (j + 1 < g.ny)
+        if (i - 1 > 0 || (i - 1 == 0 && !UFixed(g, 0)) || px) col[n] = {0, j, i - 1, 0}, val[n++] = -ww;
+        if (j + 1 < g.ny || py)
           col[n] = {0, j + 1, i, 0}, val[n++] = -wn;
         else
           diag += tangential(g.bc[Top]) * wn;
-        if (j > 0)
+        if (j > 0 || py)
           col[n] = {0, j - 1, i, 0}, val[n++] = -ws;
         else
           diag += tangential(g.bc[Bottom]) * ws;
       } else {
-        if (j + 1 < g.ny)
+        if (j + 1 < g.ny || py)
           col[n] = {0, j + 1, i, 0}, val[n++] = -wn;
         else if (vb)
           b[j][i] += wn * vb[g.ny - 1][i]; // the outlet face value; a wall face has v = 0
-        if (j - 1 > 0 || (j - 1 == 0 && !VFixed(g, 0))) col[n] = {0, j - 1, i, 0}, val[n++] = -ws;
-        if (i + 1 < g.nx)
+        if (j - 1 > 0 || (j - 1 == 0 && !VFixed(g, 0)) || py) col[n] = {0, j - 1, i, 0}, val[n++] = -ws;
+        if (i + 1 < g.nx || px)
           col[n] = {0, j, i + 1, 0}, val[n++] = -we;
         else if (g.bc[Right] == Bc::Outflow)
           diag -= we; // zero gradient
         else
           diag += tangential(g.bc[Right]) * we;
-        if (i > 0)
+        if (i > 0 || px)
           col[n] = {0, j, i - 1, 0}, val[n++] = -ww;
         else
           diag += tangential(g.bc[Left]) * ww;

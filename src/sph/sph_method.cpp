@@ -283,6 +283,8 @@ PetscErrorCode SphMethod::SetUp(const Scene &scene_in) {
   for (int k = 0; k < 3; ++k)
     DcCheckInput(scene.bc[k] != Bc::Open, "option -bc_%s open: method sph has a free surface on the top only",
                  SideName(k));
+  DcCheckInput(!scene.PeriodicY(),
+               "option -bc_bottom periodic: method sph provides periodic sides left and right only");
   s_.periodic = scene.PeriodicX();
   if (s_.periodic) {
     PetscMPIInt size;
@@ -408,7 +410,7 @@ PetscErrorCode SphMethod::SetUp(const Scene &scene_in) {
     if (P.carry_c) P.c[n] = sd.phase == 0 ? 1.0 : 0.0; // effect diffusion: the dense fraction
     P.u[n] = P.v[n] = 0;
     if (sd.kind == FluidParticle && scene.initial_flow == Scene::InitialFlow::TaylorGreen) {
-      const double k0 = M_PI / scene.lx;
+      const double k0 = scene.TaylorGreenK();
       P.u[n] = scene.initial_u0 * std::sin(k0 * sd.x) * std::cos(k0 * sd.y);
       P.v[n] = -scene.initial_u0 * std::cos(k0 * sd.x) * std::sin(k0 * sd.y);
     }

@@ -34,10 +34,10 @@ cli_error(sph_contrast_dam_break 1 "K \\(rho_d - rho_a\\) / rho_a = 5826 must be
 set(SPH_POIS -options_file ${OPTS}/scenes/poiseuille.opts -options_file ${OPTS}/methods/sph.opts -sph_dx 5e-5)
 cli_error(periodic_one_side 1 "options -bc_left periodic and -bc_right wall: periodic needs both sides periodic"
           ${SPH_POIS} -bc_right wall)
-cli_error(periodic_bottom 1 "option -bc_bottom periodic: only the left and right sides can be periodic" ${SPH_POIS}
-          -bc_bottom periodic)
-cli_error(periodic_les 1 "option -bc_left periodic: method les provides wall, slip and outflow" ${SPH_POIS}
-          -method les)
+cli_error(periodic_bottom_alone 1 "options -bc_bottom periodic and -bc_top wall: periodic needs both sides periodic"
+          ${SPH_POIS} -bc_bottom periodic)
+cli_error(periodic_bottom 1 "option -bc_bottom periodic: method sph provides periodic sides left and right only"
+          ${SPH_POIS} -bc_bottom periodic -bc_top periodic)
 cli_error(periodic_short 1 "option -domain_lx 0.0002: a periodic box must be longer than twice the neighbour"
           ${SPH_POIS} -domain_lx 2e-4)
 cli_error(gravity_none 1 "options -gravity 0 and -gravity_x 0: effect gravity needs a body force" ${SPH_POIS}

@@ -6,8 +6,9 @@
 
 Scene (petsc_options/scenes/taylor_green.opts): unit box, slip walls, one fluid, nu = 0.01 m^2/s, U0 = 1 m/s,
 t_end = 0.5 s. The exact Navier-Stokes solution (Taylor & Green 1937; slip walls are its symmetry lines)
-    u =  U0 sin(pi x) cos(pi y) exp(-2 pi^2 nu t),   v = -U0 cos(pi x) sin(pi y) exp(-2 pi^2 nu t),
-so the kinetic energy decays as exp(-4 pi^2 nu t), rate 4 pi^2 nu = 0.394784 1/s.
+    u =  U0 sin(k x) cos(k y) exp(-2 k^2 nu t),   v = -U0 cos(k x) sin(k y) exp(-2 k^2 nu t),
+k = pi / L, so the kinetic energy decays as exp(-4 k^2 nu t), rate 4 pi^2 nu = 0.394784 1/s. Between periodic
+sides (petsc_options/scenes/taylor_green_periodic.opts, a box of side 2 pi) the box holds a period: k = 2 pi / L.
 
 For each grid N x N the script runs dcflow on 2 ranks with one FIXED time step for all grids (default
 dt = 5e-4 s, 1000 steps). Why that dt: the explicit viscous term limits the step to dx^2 / (8 nu) = 7.6e-4 s at
@@ -22,7 +23,7 @@ Checks (each counted):
     the observed order log2(e_N / e_2N) between successive grids must be >= 1.8 (the scheme is second order:
     MAC grid, central viscous stresses, QUICK convection).
   * The kinetic-energy decay rate, the least-squares slope of log(KE) against t over all rows of
-    diagnostics.csv, is printed for every grid and must be within 2 % of 4 pi^2 nu on the finest grid.
+    diagnostics.csv, is printed for every grid and must be within 2 % of 4 k^2 nu on the finest grid.
 Prints the table and "N passed, M failed"; exits 1 on any failure.
 """
 import argparse, csv, math, os, shlex, shutil, subprocess, sys, time
@@ -34,7 +35,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 NU = 0.01  # m^2/s, -ambient_nu of taylor_green.opts (read back from summary.json below)
 U0 = 1.0   # m/s, -initial_flow_u0 of taylor_green.opts (read back from summary.json below)
 ORDER_MIN = 1.8   # second-order scheme (brief: >= 1.8 between successive grids)
-KE_RTOL = 0.02    # brief: KE decay rate within 2 % of 4 pi^2 nu on the finest grid
+KE_RTOL = 0.02    # brief: KE decay rate within 2 % of 4 k^2 nu on the finest grid
 
 
 def run(a, n, out):
@@ -72,16 +73,23 @@ def analyse(out, n):
     x = (np.arange(n) + 0.5) * lx / n
     y = (np.arange(n) + 0.5) * ly / n
     X, Y = np.meshgrid(x, y)  # X[j, i] = x_i, Y[j, i] = y_j
-    decay = math.exp(-2 * math.pi ** 2 * nu * t)
-    ue = u0 * np.sin(math.pi * X) * np.cos(math.pi * Y) * decay
-    ve = -u0 * np.cos(math.pi * X) * np.sin(math.pi * Y) * decay
+    k = wavenumber(opts, lx)
+    decay = math.exp(-2 * k ** 2 * nu * t)
+    ue = u0 * np.sin(k * X) * np.cos(k * Y) * decay
+    ve = -u0 * np.cos(k * X) * np.sin(k * Y) * decay
     err = float(np.sqrt(np.mean((u - ue) ** 2 + (v - ve) ** 2)))
     with open(os.path.join(out, "diagnostics.csv")) as f:
         rows = list(csv.DictReader(f))
     tt = np.array([float(r["t"]) for r in rows])
     ke = np.array([float(r["kinetic_energy"]) for r in rows])
     rate = -float(np.polyfit(tt, np.log(ke), 1)[0])
-    return t, err, rate, 4 * math.pi ** 2 * nu, len(rows)
+    return t, err, rate, 4 * k ** 2 * nu, len(rows)
+
+
+def wavenumber(opts, lx):
+    """k of the initial flow: one vortex between slip walls (pi / L), a period of four between periodic
+    sides (2 pi / L; src/common/scene.hpp, Scene::TaylorGreenK)."""
+    return (2 if opts.get("-bc_left") == "periodic" else 1) * math.pi / lx
 
 
 def json_load(path):
@@ -132,7 +140,7 @@ def main():
     n, _, _, rate, exact, _, _ = rows[-1]
     rel = abs(rate / exact - 1)
     ok = rel <= KE_RTOL
-    print(f"{'PASS' if ok else 'FAIL'}: KE decay rate at N = {n}: {rate:.6f} 1/s vs 4 pi^2 nu = {exact:.6f} 1/s, "
+    print(f"{'PASS' if ok else 'FAIL'}: KE decay rate at N = {n}: {rate:.6f} 1/s vs 4 k^2 nu = {exact:.6f} 1/s, "
           f"relative error {rel:.2e} (need <= {KE_RTOL})")
     passed, failed = passed + ok, failed + (not ok)
     print(f"{passed} passed, {failed} failed")

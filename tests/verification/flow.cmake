@@ -10,6 +10,35 @@ dcflow_test(verification_taylor_green "verification;mpi2" ${DCFLOW_PYTHON} ${FLO
             ${DCFLOW} "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/taylor_green -n 2 --grids 16,32,64,128
             --dt 5e-4 --scene ${OPTS}/scenes/taylor_green.opts)
 
+# The same vortex between periodic sides (petsc_options/scenes/taylor_green_periodic.opts: a box of side 2 pi, k = 1,
+# Re = 100), N = 16 to 128 at one fixed dt = 5e-3 s (1000 steps to t = 5 s; dx^2 / (8 nu) = 0.03 s at N = 128): the
+# same order >= 1.8 and decay rate within 2 % of 4 k^2 nu. ~9 s.
+dcflow_test(verification_taylor_green_periodic "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_DIR}/check_taylor_green.py
+            ${DCFLOW} "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/taylor_green_periodic -n 2 --grids 16,32,64,128
+            --dt 5e-3 --scene ${OPTS}/scenes/taylor_green_periodic.opts)
+
+# Periodic sides against their images (check_periodic_images.py, whose head explains each case): a slip-walled box
+# against the periodic box of its mirror images (tgv, lock), and a periodic box against itself moved so that the
+# flow crosses the seams (lock_shift in x, drop_shift in x and y, with surface tension), each to 1e-7 of the
+# velocity and 1e-5 in f: only the solvers' tolerances separate the runs. The drop_shift variant with the
+# geometric multigrid and the implicit viscous solve (its mom_ rtol tightened from 1e-8 to 1e-12: at 1e-8 the two
+# runs of a lock exchange with the Smagorinsky model part by 2e-6 of u) covers the wrapped prolongation and the
+# wrapped viscous stencils. With the
+# boundary face left uncorrected on a periodic side (src/les/projection.cpp) the shift cases fail by O(1).
+# ~2 s each.
+foreach(case tgv lock lock_shift drop_shift)
+  dcflow_test(verification_periodic_${case} "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_DIR}/check_periodic_images.py
+              ${DCFLOW} "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/periodic_${case} --case ${case} -n 2)
+endforeach()
+dcflow_test(verification_periodic_drop_shift_mg "verification;mpi2" ${DCFLOW_PYTHON}
+            ${FLOW_DIR}/check_periodic_images.py ${DCFLOW} "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/periodic_mg
+            --case drop_shift -n 2 -- -options_file ${OPTS}/solvers/ppe_mg.opts -les_viscous implicit
+            -mom_ksp_rtol 1e-12)
+dcflow_test(mpi2_les_periodic_ranks mpi2 ${DCTEST} ranks --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" --rtol 1e-6
+            --out ${CMAKE_CURRENT_BINARY_DIR}/les_periodic_ranks -- -options_file ${OPTS}/scenes/lock_exchange.opts
+            -options_file ${OPTS}/methods/les.opts -domain_lx 1.2 -bc_left periodic -bc_right periodic
+            -dense_region 0.5,0,1.1,0.2 -les_nx 240 -les_ny 40 -t_end 3)
+
 # Two-layer stratification at rest (petsc_options/scenes/stratified_rest.opts): salt water 1012 under fresh water
 # 998, 80 x 40 cells, fixed dt = 0.01 s for 3000 steps (t_end 30 s). The rest state is an exact discrete
 # equilibrium: max |u| <= 30 * PPE rtol * (one step's buoyancy velocity), f unchanged to 1e-9, mass to 1e-10,
