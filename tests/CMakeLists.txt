@@ -180,6 +180,16 @@ dcflow_test(output_les_paraview unit ${DCTEST} paraview ${CMAKE_CURRENT_BINARY_D
 set_tests_properties(output_les_run PROPERTIES FIXTURES_SETUP les_output)
 set_tests_properties(output_les_xdmf output_les_paraview PROPERTIES FIXTURES_REQUIRED les_output)
 set_tests_properties(output_les_paraview PROPERTIES SKIP_RETURN_CODE 77)
+# Snapshots at their own times (check_snapshot_times.py): each at a multiple of -output_every, the one between two
+# steps the blend of their states (against checkpoints at those steps, to round-off), and the steps those of the
+# run without snapshots. With the blend's weights swapped (1 - theta for theta) the LES case fails by 0.13 in f.
+dcflow_test(output_snapshot_times_les mpi2 ${DCFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_snapshot_times.py
+            ${DCFLOW} "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/snapshot_times_les --method les --every 0.37 -n 2
+            -- ${LOCK} -t_end 1.5)
+dcflow_test(output_snapshot_times_sph mpi2 ${DCFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_snapshot_times.py
+            ${DCFLOW} "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/snapshot_times_sph --method sph --every 0.11 -n 2
+            -- -options_file ${OPTS}/scenes/lock_exchange.opts -options_file ${OPTS}/methods/sph.opts -sph_dx 0.02
+            -t_end 0.5)
 # scripts/plot.py --compare on the two output runs: its own folder, fixed density scales, particles as discs.
 dcflow_test(output_plot_compare unit ${DCFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/unit/check_plot.py
             ${CMAKE_CURRENT_BINARY_DIR}/output_les ${CMAKE_CURRENT_BINARY_DIR}/output_sph

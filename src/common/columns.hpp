@@ -10,6 +10,9 @@ namespace dcflow {
 
 struct Column {
   const char *name, *unit, *meaning;
+  // A property of the state, interpolated in a row between two steps; otherwise of the step (its dt, its
+  // iterations, a count so far), taken from the step that passed the row's time.
+  bool state = false;
 };
 
 const std::vector<Column> &DiagnosticsColumns();

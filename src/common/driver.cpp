@@ -29,6 +29,7 @@ struct RunOptions {
   PetscBool overwrite = PETSC_FALSE;
   PetscReal memory_limit = 0; // [GB] per node; 0: what the node has available
   PetscReal dt_fixed = 0, dt_min = 0, output_every = 0, diagnostics_every = 0, checkpoint_every = 0;
+  PetscBool diagnostics_set = PETSC_FALSE; // -diagnostics_every given: rows at its multiples
   PetscInt monitor_every = 0, max_steps = 0, dt_retry = 4;
   PetscReal fit[2] = {2.0, 12.0}; // window in t/t0 for the front Froude number fit
 };
@@ -70,12 +71,15 @@ static PetscErrorCode RunOptionsRead(RunOptions *o) {
                              "Memory the run may take on one node [GB] (0: what the node has available); a "
                              "run estimated above it is refused before it allocates",
                              "", o->memory_limit, &o->memory_limit, NULL));
-  PetscCall(PetscOptionsReal("-output_every", "Snapshot interval [s] (0: initial and final state only)", "",
-                             o->output_every, &o->output_every, NULL));
+  PetscCall(PetscOptionsReal("-output_every",
+                             "Snapshot interval [s] (0: initial and final state only); a snapshot time "
+                             "between two steps gets the state interpolated to it",
+                             "", o->output_every, &o->output_every, NULL));
   PetscCall(PetscOptionsReal("-diagnostics_every",
-                             "Diagnostics row interval [s] (default: every step, at most "
-                             "2000 rows)",
-                             "", o->diagnostics_every, &o->diagnostics_every, NULL));
+                             "Diagnostics row interval [s]: rows at its multiples, interpolated between "
+                             "two steps as -output_every's snapshots (default: the steps' own rows, at most "
+                             "2000)",
+                             "", o->diagnostics_every, &o->diagnostics_every, &o->diagnostics_set));
   PetscCall(PetscOptionsReal("-checkpoint_every",
                              "Checkpoint interval [s] (0: at the end, on failure and on "
                              "SIGINT/SIGTERM only; through mpiexec, export "
@@ -166,6 +170,11 @@ private:
   std::string dt_by_ = "-";
   bool warned_dt_ = false;
   Diagnostics diag_;
+  // A row or snapshot between two steps: its time, the weight theta of the second step's state, the first
+  // step's time and diagnostics (set for Write by At(); otherwise Write makes one of the current state).
+  bool between_ = false;
+  double out_t_ = 0, out_theta_ = 1, t_prev_ = 0, snap_t_ = -1, row_t_ = -1;
+  Diagnostics diag_prev_;
   std::vector<std::pair<double, double>> history_, nose_; // (t, front_x), (t, nose_x) every step
   std::vector<XdmfEntry> xdmf_;
   std::vector<std::string> snapshot_rows_;
@@ -262,13 +271,23 @@ PetscErrorCode Run::OpenCsv(bool restarted) {
 
 PetscErrorCode Run::Row() {
   PetscFunctionBeginUser;
-  row_step_ = step_;
+  const double th = out_theta_;
+  if (th >= 1) row_step_ = step_;
+  row_t_ = out_t_;
+  // Between two steps the state's columns are interpolated, the step's own (dt, iterations, counts) are the
+  // step's that passed the row's time (columns.cpp, Column::state).
+  auto mix = [&](double a, double b) { return th >= 1 ? b : a + th * (b - a); };
+  const Diagnostics &d = diag_, &d0 = diag_prev_;
   if (!rank_) {
-    std::fprintf(csv_, "%lld,%.10g,%.8g,%.6g,%.8g,%.12g,%.10g,%lld,%.6g,%.5g,%.8g", (long long)step_,
-                 (double)t_, scene_.t0 > 0 ? (double)(t_ / scene_.t0) : 0.0, (double)dt_,
-                 (double)diag_.front_x, (double)diag_.mass_dense, (double)diag_.kinetic_energy,
-                 (long long)ppe_its_, Wall(), (double)cfl_, (double)diag_.nose_x);
-    for (const auto &e : diag_.extra) std::fprintf(csv_, ",%.10g", (double)e.second);
+    std::fprintf(csv_, "%lld,%.10g,%.8g,%.6g,%.8g,%.12g,%.10g,%lld,%.6g,%.5g,%.8g", (long long)step_, out_t_,
+                 scene_.t0 > 0 ? (double)(out_t_ / scene_.t0) : 0.0, (double)dt_, mix(d0.front_x, d.front_x),
+                 mix(d0.mass_dense, d.mass_dense), mix(d0.kinetic_energy, d.kinetic_energy),
+                 (long long)ppe_its_, Wall(), (double)cfl_, mix(d0.nose_x, d.nose_x));
+    for (size_t k = 0; k < d.extra.size(); ++k) {
+      const Column *c = FindColumn(d.extra[k].first);
+      const bool state = c && c->state && k < d0.extra.size() && d0.extra[k].first == d.extra[k].first;
+      std::fprintf(csv_, ",%.10g", state ? mix(d0.extra[k].second, d.extra[k].second) : d.extra[k].second);
+    }
     std::fprintf(csv_, "\n");
     PetscCheck(std::fflush(csv_) == 0 && !std::ferror(csv_), PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE,
                "cannot write %s", Path("diagnostics.csv").c_str());
@@ -286,18 +305,30 @@ PetscErrorCode Run::Snapshot() {
   std::string file = Path(name), tmp = file + ".tmp";
   PetscCall(OpenHdf5(comm_, tmp, FILE_MODE_WRITE, &h5));
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", kCheckpointKind, PETSC_STRING, "snapshot"));
-  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "time", PETSC_REAL, &t_));
+  const PetscReal when = out_t_, theta = out_theta_;
+  snap_t_ = out_t_;
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "time", PETSC_REAL, &when));
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "step", PETSC_INT, &step_));
-  PetscCall(method_->WriteSnapshot(h5, name, &grid));
+  if (theta < 1) {
+    // Between two steps: which, and the weight of the second (the state is linear in time between them).
+    const PetscInt before = step_ - 1;
+    PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "interpolated", PETSC_STRING,
+                                            "linear in time between the steps step_before and step"));
+    PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "step_before", PETSC_INT, &before));
+    PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "time_step_before", PETSC_REAL, &t_prev_));
+    PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "time_step", PETSC_REAL, &t_));
+    PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "theta", PETSC_REAL, &theta));
+  }
+  PetscCall(method_->WriteSnapshot(h5, name, theta, &grid));
   PetscCall(PetscViewerDestroy(&h5));
   PetscCall(AtomicCommit(comm_, tmp, file));
-  xdmf_.push_back({(double)t_, grid});
+  xdmf_.push_back({(double)when, grid});
   PetscCall(WriteTextAtomic(comm_, Path(std::string(name).substr(0, 10) + ".xmf"),
-                            XdmfSeries({{(double)t_, grid}})));
+                            XdmfSeries({{(double)when, grid}})));
   PetscCall(WriteTextAtomic(comm_, Path("snapshots.xmf"), XdmfSeries(xdmf_)));
   char row[256];
-  PetscCall(PetscSNPrintf(row, sizeof row, "%d,%.10g,%.8g,%s", (int)snap_index_, (double)t_,
-                          scene_.t0 > 0 ? (double)(t_ / scene_.t0) : 0.0, name));
+  PetscCall(PetscSNPrintf(row, sizeof row, "%d,%.10g,%.8g,%s", (int)snap_index_, (double)when,
+                          scene_.t0 > 0 ? (double)(when / scene_.t0) : 0.0, name));
   snapshot_rows_.push_back(row);
   std::string csv = "index,t,t_over_t0,file\n";
   for (const auto &r : snapshot_rows_) csv += r + "\n";
@@ -537,6 +568,8 @@ PetscErrorCode Run::Stop(int code, const std::string &msg_in, int *exit_code) {
 PetscErrorCode Run::Write(Out what, bool *ok) {
   char snap[32];
   PetscFunctionBeginUser;
+  if (!between_) out_t_ = t_, out_theta_ = 1; // a row or snapshot of the current state
+  between_ = false;
   PetscCall(PetscSNPrintf(snap, sizeof snap, "snap_%05d.h5", (int)snap_index_));
   const std::string file = what == Out::Row         ? "diagnostics.csv"
                            : what == Out::Snapshot  ? snap
@@ -733,7 +766,8 @@ PetscErrorCode Run::Main(int *exit_code) {
                  list.c_str(), opt_.method.c_str(), scene_.effects.Joined().c_str(), hints.c_str());
   }
   if (opt_.dt_min == 0) opt_.dt_min = 1e-9 * scene_.t_end;
-  if (opt_.diagnostics_every == 0) opt_.diagnostics_every = scene_.t_end / 2000;
+  if (opt_.diagnostics_every == 0)
+    opt_.diagnostics_every = scene_.t_end / 2000, opt_.diagnostics_set = PETSC_FALSE;
 
   PetscCall(PrepareFolder(in_place_));
   PetscCall(OpenCsv(in_place_));
@@ -846,6 +880,10 @@ PetscErrorCode Run::Main(int *exit_code) {
           Fail(EXIT_NUMERICS, what, exit_code, steps_this_run == 0)); // at the start: the good initial state
       PetscFunctionReturn(PETSC_SUCCESS);
     }
+    // A snapshot time inside the step: keep the state at its start, to interpolate the snapshot from.
+    const bool keep = next_out_ < t_ + dt - eps;
+    if (keep) PetscCall(method_->KeepState(true));
+    t_prev_ = t_, diag_prev_ = diag_;
     StepResult res;
     PetscCall(method_->Step(t_, dt, &res));
     // A step the adaptive rule judged stable that fails on the Courant bound (an impact's sudden
@@ -879,14 +917,41 @@ PetscErrorCode Run::Main(int *exit_code) {
     nose_.emplace_back(t_, diag_.nose_x);
     bool last = t_ >= scene_.t_end - eps;
     PetscCall(PetscLogStagePush(stages_.output));
-    if (t_ >= next_diag_ - eps || last) {
+    // Rows and snapshots at their own times, not at the steps': each time the step passed gets the state
+    // interpolated to it (a time it reached within eps, or t_end, the state itself). Landing the step on
+    // them instead would change the adaptive step's history, which the ISPH's results follow (the seiche's
+    // period by 2.6 % with the steps shortened by at most 1 / 25 of an interval).
+    auto at = [&](double when) {
+      between_ = true;
+      const double th = (when - t_prev_) / (t_ - t_prev_);
+      if (when >= t_ - eps || !(th < 1))
+        out_t_ = t_, out_theta_ = 1;
+      else
+        out_t_ = when, out_theta_ = std::max(0.0, th);
+    };
+    // The default rows (no -diagnostics_every) are the steps' own states, at most 2000 of them.
+    if (!opt_.diagnostics_set && t_ >= next_diag_ - eps) {
       PetscCall(Write(Out::Row, &ok));
       next_diag_ = after(t_, opt_.diagnostics_every);
     }
-    if (ok && (t_ >= next_out_ - eps || last)) {
-      PetscCall(Write(Out::Snapshot, &ok));
-      next_out_ = after(t_, opt_.output_every);
+    for (; ok && opt_.diagnostics_set && next_diag_ <= t_ + eps;
+         next_diag_ = after(next_diag_, opt_.diagnostics_every)) {
+      at(next_diag_);
+      PetscCall(Write(Out::Row, &ok));
     }
+    if (ok && last && row_t_ != t_) {
+      at(t_);
+      PetscCall(Write(Out::Row, &ok));
+    }
+    for (; ok && next_out_ <= t_ + eps; next_out_ = after(next_out_, opt_.output_every)) {
+      at(next_out_);
+      PetscCall(Write(Out::Snapshot, &ok));
+    }
+    if (ok && last && snap_t_ != t_) {
+      at(t_);
+      PetscCall(Write(Out::Snapshot, &ok));
+    }
+    if (keep) PetscCall(method_->KeepState(false));
     if (ok && (t_ >= next_ckpt_ - eps || last)) {
       PetscCall(Write(Out::Checkpoint, &ok));
       next_ckpt_ = after(t_, opt_.checkpoint_every);

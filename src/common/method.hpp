@@ -51,8 +51,14 @@ public:
   virtual PetscErrorCode StableDt(DtLimit *limit) = 0;
   virtual PetscErrorCode Step(PetscReal t, PetscReal dt, StepResult *res) = 0;
   virtual PetscErrorCode Diagnose(Diagnostics *d) = 0;
-  // Writes the snapshot datasets into an open HDF5 file and returns the XDMF <Grid> describing them.
-  virtual PetscErrorCode WriteSnapshot(PetscViewer h5, const std::string &h5name, std::string *xdmf_grid) = 0;
+  // Keeps the committed state (keep = true, before a step that passes a snapshot time) for WriteSnapshot to
+  // interpolate from, or lets it go (false, after the snapshots).
+  virtual PetscErrorCode KeepState(bool keep) = 0;
+  // Writes the snapshot datasets into an open HDF5 file and returns the XDMF <Grid> describing them: the
+  // state (1 - theta) kept + theta current, linear in time between the kept state and the current one
+  // (theta = 1: the current state; theta < 1 needs KeepState(true) before the step).
+  virtual PetscErrorCode WriteSnapshot(PetscViewer h5, const std::string &h5name, PetscReal theta,
+                                       std::string *xdmf_grid) = 0;
   virtual PetscErrorCode Checkpoint(PetscViewer h5) = 0;
   virtual PetscErrorCode Restart(PetscViewer h5) = 0;
   // Method keys of summary.json: "cells" or "particles", resolution, slots, ...

@@ -14,6 +14,7 @@
 #include "les/projection.hpp"
 #include "les/sgs.hpp"
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace dcflow {
@@ -38,7 +39,9 @@ public:
   PetscErrorCode StableDt(DtLimit *lim) override;
   PetscErrorCode Step(PetscReal t, PetscReal dt, StepResult *res) override;
   PetscErrorCode Diagnose(Diagnostics *d) override;
-  PetscErrorCode WriteSnapshot(PetscViewer h5, const std::string &name, std::string *xdmf) override;
+  PetscErrorCode KeepState(bool keep) override;
+  PetscErrorCode WriteSnapshot(PetscViewer h5, const std::string &name, PetscReal theta,
+                               std::string *xdmf) override;
   PetscErrorCode Checkpoint(PetscViewer h5) override;
   PetscErrorCode Restart(PetscViewer h5) override;
   void Describe(Json *j) const override;
@@ -87,7 +90,20 @@ private:
   // cell-centred velocity, dof 3 (u, v, 0: ParaView's vectors have 3 components) with the grid's ownership.
   DM node_da_ = nullptr, vel_da_ = nullptr;
   Vec Xy_ = nullptr, Vel_ = nullptr;
+  // Snapshots between two steps (made at the first): the kept state u, v, p, f, the right and top outlets
+  // (K_), and the state blended to the snapshot's time (B_), swapped in for the writer.
+  Vec K_[6] = {}, B_[6] = {};
+  bool kept_ = false;
   PetscErrorCode SnapshotSetUp();
+  PetscErrorCode WriteState(PetscViewer h5, const std::string &name, std::string *xdmf);
+  std::array<Vec *, 6> StateVecs() {
+    return {&s_.U,
+            &s_.V,
+            &s_.P,
+            phase_ ? &phase_->F : nullptr,
+            Ub_[0] ? &Ub_[0] : nullptr,
+            Ub_[1] ? &Ub_[1] : nullptr};
+  }
 
   PetscErrorCode Destroy();
   PetscErrorCode InitialTaylorGreen();
@@ -282,6 +298,8 @@ PetscErrorCode LesMethod::Destroy() {
     PetscCall(VecDestroy(v));
   PetscCall(VecDestroy(&Xy_));
   PetscCall(VecDestroy(&Vel_));
+  for (int k = 0; k < 6; ++k) PetscCall(VecDestroy(&K_[k]));
+  for (int k = 0; k < 6; ++k) PetscCall(VecDestroy(&B_[k]));
   PetscCall(DMDestroy(&node_da_));
   PetscCall(DMDestroy(&vel_da_));
   PetscCall(s_.g.Destroy());
@@ -684,7 +702,55 @@ PetscErrorCode LesMethod::SnapshotSetUp() {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode LesMethod::WriteSnapshot(PetscViewer h5, const std::string &name, std::string *xdmf) {
+PetscErrorCode LesMethod::KeepState(bool keep) {
+  PetscFunctionBeginUser;
+  kept_ = keep;
+  if (!keep) PetscFunctionReturn(PETSC_SUCCESS);
+  auto state = StateVecs();
+  for (int k = 0; k < 6; ++k)
+    if (state[k]) {
+      if (!K_[k]) PetscCall(VecDuplicate(*state[k], &K_[k]));
+      PetscCall(VecCopy(*state[k], K_[k]));
+    }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode LesMethod::WriteSnapshot(PetscViewer h5, const std::string &name, PetscReal theta,
+                                        std::string *xdmf) {
+  PetscFunctionBeginUser;
+  if (theta >= 1) {
+    PetscCall(WriteState(h5, name, xdmf));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  PetscCheck(kept_, PETSC_COMM_WORLD, PETSC_ERR_PLIB, "a snapshot between two steps without the kept state");
+  // Every field linear in time between the two steps: u, v (each solenoidal, so their blend is too), p and
+  // f (bounded in [0, 1] by the blend).
+  auto state = StateVecs();
+  for (int k = 0; k < 6; ++k)
+    if (state[k]) {
+      if (!B_[k]) {
+        const char *name;
+        PetscCall(VecDuplicate(*state[k], &B_[k]));
+        PetscCall(PetscObjectGetName((PetscObject)*state[k], &name));
+        PetscCall(PetscObjectSetName((PetscObject)B_[k], name)); // the datasets' names
+      }
+      PetscCall(VecWAXPY(B_[k], -1, K_[k], *state[k]));
+      PetscCall(VecAYPX(B_[k], theta, K_[k]));
+      std::swap(*state[k], B_[k]);
+    }
+  for (int k = 0; k < 2; ++k)
+    if (Ub_[k]) PetscCall(DMGlobalToLocal(s_.g.da, Ub_[k], INSERT_VALUES, s_.g.Ubl[k]));
+  PetscCall(WriteState(h5, name, xdmf));
+  for (int k = 0; k < 6; ++k)
+    if (state[k]) std::swap(*state[k], B_[k]);
+  // The work copies the writer filled, back to the current state (as after a snapshot of it).
+  PetscCall(RestoreOutletGhosts());
+  PetscCall(s_.g.FillVelocityGhosts(s_.U, s_.V, s_.Ul, s_.Vl));
+  PetscCall(Properties(phase_ ? phase_->F : nullptr));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode LesMethod::WriteState(PetscViewer h5, const std::string &name, std::string *xdmf) {
   const LesGrid &g = s_.g;
   PetscFunctionBeginUser;
   PetscCall(SnapshotSetUp());

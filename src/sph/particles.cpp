@@ -63,6 +63,7 @@ PetscErrorCode Particles::Create(MPI_Comm c, const ParticleBox &b, double radius
   PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, "kind", 1, PETSC_INT));
   PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, "gid", 1, PETSC_INT));
   if (carry_c) PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, "concentration", 1, PETSC_REAL));
+  PetscCall(DMSwarmRegisterPetscDatatypeField(swarm_, "kept", 5, PETSC_REAL)); // filled while keep is set
   PetscCall(DMSwarmFinalizeFieldRegister(swarm_));
   PetscCall(DMSwarmSetLocalSizes(swarm_, 0, 16));
   PetscCall(DMSetUp(swarm_)); // on every rank (docs/petsc_notes.md)
@@ -91,13 +92,19 @@ void Particles::SortOwned() {
     for (PetscInt k = 0; k < n; ++k) t[k] = (*f)[perm[k]];
     std::copy(t.begin(), t.end(), f->begin());
   }
+  if (keep) {
+    std::vector<double> t(5 * n);
+    for (PetscInt k = 0; k < n; ++k) std::copy_n(&kept[5 * perm[k]], 5, &t[5 * k]);
+    kept.swap(t);
+  }
 }
 
 // Owned state to the swarm's fields (to_swarm) or back.
 PetscErrorCode Particles::SwarmCopy(bool to_swarm) {
-  PetscReal *xy, *vel, *pr, *cc = nullptr;
+  PetscReal *xy, *vel, *pr, *cc = nullptr, *kp = nullptr;
   PetscInt *ph, *kd, *id;
   PetscFunctionBeginUser;
+  if (keep) PetscCall(DMSwarmGetField(swarm_, "kept", NULL, NULL, (void **)&kp));
   PetscCall(DMSwarmGetField(swarm_, DMSwarmPICField_coor, NULL, NULL, (void **)&xy));
   PetscCall(DMSwarmGetField(swarm_, "velocity", NULL, NULL, (void **)&vel));
   PetscCall(DMSwarmGetField(swarm_, "pressure", NULL, NULL, (void **)&pr));
@@ -110,11 +117,14 @@ PetscErrorCode Particles::SwarmCopy(bool to_swarm) {
       xy[2 * a] = x[a], xy[2 * a + 1] = y[a], vel[2 * a] = u[a], vel[2 * a + 1] = v[a], pr[a] = p[a];
       ph[a] = phase[a], kd[a] = kind[a], id[a] = gid[a];
       if (cc) cc[a] = c[a];
+      if (kp) std::copy_n(&kept[5 * a], 5, &kp[5 * a]);
     } else {
       x[a] = xy[2 * a], y[a] = xy[2 * a + 1], u[a] = vel[2 * a], v[a] = vel[2 * a + 1], p[a] = pr[a];
       phase[a] = ph[a], kind[a] = kd[a], gid[a] = id[a];
       if (cc) c[a] = cc[a];
+      if (kp) std::copy_n(&kp[5 * a], 5, &kept[5 * a]);
     }
+  if (kp) PetscCall(DMSwarmRestoreField(swarm_, "kept", NULL, NULL, (void **)&kp));
   if (cc) PetscCall(DMSwarmRestoreField(swarm_, "concentration", NULL, NULL, (void **)&cc));
   PetscCall(DMSwarmRestoreField(swarm_, "gid", NULL, NULL, (void **)&id));
   PetscCall(DMSwarmRestoreField(swarm_, "kind", NULL, NULL, (void **)&kd));
@@ -182,6 +192,7 @@ PetscErrorCode Particles::Migrate(bool *ok, std::string *what) {
     PetscFunctionReturn(PETSC_SUCCESS);
   }
   SetOwned(nl);
+  if (keep) kept.resize(5 * nl);
   PetscCall(SwarmCopy(false));
   SortOwned();
   PetscCall(Adopt());

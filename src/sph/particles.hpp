@@ -72,6 +72,17 @@ public:
   // then migrates, sorts and reaches the ghosts with the state; without the effect it stays empty.
   std::vector<double> c;
   bool carry_c = false;
+  // The owned state (x, y, u, v, p: 5 a particle) kept at the start of a step that passes a snapshot time,
+  // which interpolates from it; while `keep` is set it migrates and sorts with its particle.
+  std::vector<double> kept;
+  bool keep = false;
+  void Keep() {
+    keep = true, kept.resize(5 * n_own);
+    for (PetscInt a = 0; a < n_own; ++a)
+      kept[5 * a] = x[a], kept[5 * a + 1] = y[a], kept[5 * a + 2] = u[a], kept[5 * a + 3] = v[a],
+               kept[5 * a + 4] = p[a];
+  }
+  void Release() { keep = false, kept.clear(); }
   ParticleBox box{};
   // Periodic in x with this period (0: not): Migrate() first wraps the owned x into [0, period) and the halo
   // sends the particles near one end to the other, shifted. Between two migrations an owned x may drift past

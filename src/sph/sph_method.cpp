@@ -15,6 +15,7 @@
 #include "sph/effects.hpp"
 #include "sph/rooms.hpp"
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <tuple>
@@ -39,7 +40,17 @@ public:
   PetscErrorCode StableDt(DtLimit *lim) override;
   PetscErrorCode Step(PetscReal t, PetscReal dt, StepResult *res) override;
   PetscErrorCode Diagnose(Diagnostics *d) override;
-  PetscErrorCode WriteSnapshot(PetscViewer h5, const std::string &name, std::string *xdmf) override;
+  PetscErrorCode KeepState(bool keep) override {
+    PetscFunctionBeginUser;
+    if (keep)
+      s_.P.Keep();
+    else
+      s_.P.Release();
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  PetscErrorCode WriteSnapshot(PetscViewer h5, const std::string &name, PetscReal theta,
+                               std::string *xdmf) override;
+  PetscErrorCode WriteState(PetscViewer h5, const std::string &name, std::string *xdmf);
   PetscErrorCode Checkpoint(PetscViewer h5) override;
   PetscErrorCode Restart(PetscViewer h5) override;
   void Describe(Json *j) const override;
@@ -726,7 +737,37 @@ PetscErrorCode SphMethod::WriteFields(PetscViewer h5, const char *group, bool ch
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode SphMethod::WriteSnapshot(PetscViewer h5, const std::string &name, std::string *xdmf) {
+PetscErrorCode SphMethod::WriteSnapshot(PetscViewer h5, const std::string &name, PetscReal theta,
+                                        std::string *xdmf) {
+  PetscFunctionBeginUser;
+  if (theta >= 1) {
+    PetscCall(WriteState(h5, name, xdmf));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
+  Particles &P = s_.P;
+  PetscCheck(P.keep && P.kept.size() == 5 * (size_t)P.n_own, PETSC_COMM_SELF, PETSC_ERR_PLIB,
+             "a snapshot between two steps without the kept state");
+  // Each particle's position, velocity and pressure linear in time between the two steps (a particle that
+  // crossed a periodic end in between, along the short way); the rest of its fields at the second.
+  std::array<std::vector<double> *, 5> cur = {&P.x, &P.y, &P.u, &P.v, &P.p};
+  std::array<std::vector<double>, 5> mix;
+  for (int f = 0; f < 5; ++f) {
+    mix[f] = *cur[f];
+    for (PetscInt a = 0; a < P.n_own; ++a) {
+      const double k = P.kept[5 * a + f];
+      double d = (*cur[f])[a] - k;
+      if (f == 0 && P.period > 0) d -= P.period * std::round(d / P.period);
+      mix[f][a] = k + theta * d;
+    }
+    std::swap(*cur[f], mix[f]);
+  }
+  const PetscErrorCode e = WriteState(h5, name, xdmf);
+  for (int f = 0; f < 5; ++f) std::swap(*cur[f], mix[f]);
+  PetscCall(e);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode SphMethod::WriteState(PetscViewer h5, const std::string &name, std::string *xdmf) {
   static const char *const kind_legend = "0 fluid, 1 wall left, 2 wall right, 3 wall bottom, 4 wall top";
   static const char *const phase_legend = "0 dense fluid, 1 ambient fluid (one-fluid scene: 1, free-surface "
                                           "scene: 0; effect diffusion: 0 where c >= 1/2); a wall particle: "
