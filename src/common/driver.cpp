@@ -71,15 +71,18 @@ static PetscErrorCode RunOptionsRead(RunOptions *o) {
                              "Memory the run may take on one node [GB] (0: what the node has available); a "
                              "run estimated above it is refused before it allocates",
                              "", o->memory_limit, &o->memory_limit, NULL));
-  PetscCall(PetscOptionsReal("-output_every",
-                             "Snapshot interval [s] (0: initial and final state only); a snapshot time "
-                             "between two steps gets the state interpolated to it",
-                             "", o->output_every, &o->output_every, NULL));
-  PetscCall(PetscOptionsReal("-diagnostics_every",
-                             "Diagnostics row interval [s]: rows at its multiples, interpolated between "
-                             "two steps as -output_every's snapshots (default: the steps' own rows, at most "
-                             "2000)",
-                             "", o->diagnostics_every, &o->diagnostics_every, &o->diagnostics_set));
+  PetscCall(
+      PetscOptionsReal("-output_every",
+                       "Snapshot interval [s] (0: initial and final state only); a snapshot time "
+                       "between two steps gets the state interpolated to it (a step that passes several "
+                       "writes one, its own)",
+                       "", o->output_every, &o->output_every, NULL));
+  PetscCall(
+      PetscOptionsReal("-diagnostics_every",
+                       "Diagnostics row interval [s]: rows at its multiples, interpolated between "
+                       "two steps as -output_every's snapshots; shorter than a step, every step's own row "
+                       "(default: the steps' own rows, at most 2000)",
+                       "", o->diagnostics_every, &o->diagnostics_every, &o->diagnostics_set));
   PetscCall(PetscOptionsReal("-checkpoint_every",
                              "Checkpoint interval [s] (0: at the end, on failure and on "
                              "SIGINT/SIGTERM only; through mpiexec, export "
@@ -934,19 +937,23 @@ PetscErrorCode Run::Main(int *exit_code) {
       PetscCall(Write(Out::Row, &ok));
       next_diag_ = after(t_, opt_.diagnostics_every);
     }
-    for (; ok && opt_.diagnostics_set && next_diag_ <= t_ + eps;
-         next_diag_ = after(next_diag_, opt_.diagnostics_every)) {
-      at(next_diag_);
+    // A step that passes one time writes it; one that passes several (an interval shorter than the step, e.g.
+    // -diagnostics_every 1e-9 for every step) writes one, its own state, and goes on from its end.
+    auto due = [&](double *next, double every) {
+      if (*next > t_ + eps) return false;
+      if (after(*next, every) <= t_ + eps)
+        at(t_), *next = after(t_, every);
+      else
+        at(*next), *next = after(*next, every);
+      return true;
+    };
+    if (ok && opt_.diagnostics_set && due(&next_diag_, opt_.diagnostics_every))
       PetscCall(Write(Out::Row, &ok));
-    }
     if (ok && last && row_t_ != t_) {
       at(t_);
       PetscCall(Write(Out::Row, &ok));
     }
-    for (; ok && next_out_ <= t_ + eps; next_out_ = after(next_out_, opt_.output_every)) {
-      at(next_out_);
-      PetscCall(Write(Out::Snapshot, &ok));
-    }
+    if (ok && due(&next_out_, opt_.output_every)) PetscCall(Write(Out::Snapshot, &ok));
     if (ok && last && snap_t_ != t_) {
       at(t_);
       PetscCall(Write(Out::Snapshot, &ok));
