@@ -52,7 +52,7 @@ def row(name, value, what):
     if "(choose one of)" in what:
         what, values = what.split("(choose one of)", 1)
         values = ", ".join(f"`{v}`" for v in values.split())
-    unit = re.search(r"\[([^\]]+)\]", what)
+    unit = re.search(r"\[([^\],][^\]]*)\]", what)  # a unit, not an optional list "[,...]"
     if values:  # the choice whose own parenthesis names the paper, or one called paper
         names = values.replace("`", "").split(", ")
         m = re.search(r"\b(\w+) \((?:[^()]|\([^()]*\))*?\bpaper", what)

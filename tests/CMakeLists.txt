@@ -109,6 +109,13 @@ cli_error(taylor_green_mixed 1 "option -initial_flow taylor_green: needs -bc_bot
 cli_error(ellipse_periodic_wide 1 "option -dense_ellipse: ellipse 0.8,0.8,0.9,0.2 lies outside the domain"
           -options_file ${OPTS}/scenes/oscillating_drop.opts -bc_left periodic -bc_right periodic
           -dense_ellipse 0.8,0.8,0.9,0.2)
+cli_error(bc_front_2d 1 "option -bc_front: needs -domain_lz" ${LOCK} -bc_front slip)
+cli_error(domain_lz_negative 1 "option -domain_lz: -0.1 must be >= 0" ${LOCK} -domain_lz -0.1)
+cli_error(region_3d_count 1 "option -dense_region: needs 6 numbers per box x0,y0,z0,x1,y1,z1 in a 3D scene"
+          ${LOCK} -domain_lz 0.1 -dense_region 0,0,0,0.3,0.2)
+cli_error(region_3d_outside 1 "option -dense_region: box 0,0,0.05,0.3,0.2,0.2 needs 0 <= z0 < z1 <= 0.1"
+          ${LOCK} -domain_lz 0.1 -dense_region 0,0,0.05,0.3,0.2,0.2)
+cli_error(sph_3d 1 "option -domain_lz 0.1: method sph runs 2D scenes" ${LOCK} -domain_lz 0.1 -method sph)
 cli_error(ellipse_count 1 "option -dense_ellipse: needs 4 numbers per ellipse cx,cy,rx,ry \\(got 3 numbers\\)"
           -options_file ${OPTS}/scenes/oscillating_drop.opts -dense_ellipse 0.8,0.8,0.2)
 cli_error(region_swapped 1 "-dense_region: box 0.3,0,0.1,0.2 needs x0 < x1" ${LOCK} -dense_region 0.3,0,0.1,0.2)

@@ -1,12 +1,14 @@
 #include "common/scene.hpp"
 #include "common/options.hpp"
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 
 namespace dcflow {
 
 static const char *const bc_names[] = {"wall", "slip", "outflow", "open", "periodic"};
 static const char *const flow_names[] = {"none", "taylor_green"};
-static const char *const side_names[] = {"left", "right", "bottom", "top"};
+static const char *const side_names[] = {"left", "right", "bottom", "top", "front", "back"};
 
 const char *BcName(Bc b) {
   return bc_names[(int)b];
@@ -15,17 +17,18 @@ const char *SideName(int side) {
   return side_names[side];
 }
 
-bool Scene::InDense(PetscReal x, PetscReal y) const {
+bool Scene::InDense(PetscReal x, PetscReal y, PetscReal z) const {
   // Across a periodic pair of sides a shape wraps: the point's images one period away count too.
-  const int ni = PeriodicX() ? 1 : 0, nj = PeriodicY() ? 1 : 0;
-  for (int dj = -nj; dj <= nj; ++dj)
-    for (int di = -ni; di <= ni; ++di) {
-      const PetscReal xi = x + di * lx, yj = y + dj * ly;
-      for (const auto &b : dense_regions)
-        if (b.Contains(xi, yj)) return true;
-      for (const auto &c : dense_circles)
-        if (c.Contains(xi, yj)) return true;
-    }
+  const int ni = PeriodicX() ? 1 : 0, nj = PeriodicY() ? 1 : 0, nk = PeriodicZ() ? 1 : 0;
+  for (int dk = -nk; dk <= nk; ++dk)
+    for (int dj = -nj; dj <= nj; ++dj)
+      for (int di = -ni; di <= ni; ++di) {
+        const PetscReal xi = x + di * lx, yj = y + dj * ly, zk = z + dk * lz;
+        for (const auto &b : dense_regions)
+          if (b.Contains(xi, yj, zk)) return true;
+        for (const auto &c : dense_circles)
+          if (c.Contains(xi, yj, zk)) return true;
+      }
   return false;
 }
 
@@ -38,9 +41,11 @@ bool Fits(double c, double r, double L, bool periodic) {
 } // namespace
 
 PetscErrorCode SceneFromOptions(Scene *s) {
-  static const char *reals[] = {"-domain_lx",       "-domain_ly",   "-gravity",      "-dense_rho",
-                                "-dense_nu",        "-ambient_rho", "-ambient_nu",   "-surface_tension_sigma",
-                                "-diffusion_kappa", "-t_end",       "-length_scale", "-gravity_x"};
+  static const char *reals[] = {"-domain_lx",       "-domain_ly",  "-domain_lz",
+                                "-gravity",         "-dense_rho",  "-dense_nu",
+                                "-ambient_rho",     "-ambient_nu", "-surface_tension_sigma",
+                                "-diffusion_kappa", "-t_end",      "-length_scale",
+                                "-gravity_x"};
   char name[256] = "custom", effects[1024] = "";
   PetscReal region[64] = {0}, circle[63] = {0},
             ellipse[64] = {0}; // zeros: -help prints the first as the default
@@ -48,7 +53,8 @@ PetscErrorCode SceneFromOptions(Scene *s) {
   PetscBool set_circle = PETSC_FALSE, set_ellipse = PETSC_FALSE;
   PetscBool set_lx = PETSC_FALSE, set_ly = PETSC_FALSE, set_tend = PETSC_FALSE, set_region = PETSC_FALSE,
             set_H = PETSC_FALSE;
-  PetscInt bc[4] = {0, 0, 0, 0}, flow = 0;
+  PetscInt bc[6] = {0, 0, 0, 0, 0, 0}, flow = 0;
+  PetscBool set_lz = PETSC_FALSE, set_bc[6] = {};
   PetscBool set_u0 = PETSC_FALSE;
   PetscReal H = 0;
   PetscFunctionBeginUser;
@@ -65,14 +71,19 @@ PetscErrorCode SceneFromOptions(Scene *s) {
                                sizeof name, NULL));
   PetscCall(PetscOptionsReal("-domain_lx", "Domain length [m] (x from 0 to lx)", "", s->lx, &s->lx, &set_lx));
   PetscCall(PetscOptionsReal("-domain_ly", "Domain height [m] (y from 0 to ly)", "", s->ly, &s->ly, &set_ly));
-  for (int k = 0; k < 4; ++k) {
+  PetscCall(PetscOptionsReal("-domain_lz", "Domain depth [m] (z from 0 to lz; absent or 0: a 2D scene)", "",
+                             s->lz, &s->lz, &set_lz));
+  for (int k = 0; k < 6; ++k) {
     char opt[32], help[256];
     PetscCall(PetscSNPrintf(opt, sizeof opt, "-bc_%s", side_names[k]));
     PetscCall(PetscSNPrintf(help, sizeof help,
-                            "Boundary on the %s side: wall (no-slip), slip (free-slip/symmetry), outflow "
+                            "Boundary on the %s side%s: wall (no-slip), slip (free-slip/symmetry), outflow "
                             "(convective), open (free surface), periodic (with the opposite side)",
-                            side_names[k]));
-    PetscCall(PetscOptionsEList(opt, help, "", bc_names, 5, bc_names[bc[k]], &bc[k], NULL));
+                            side_names[k],
+                            k == Front  ? " (z = 0; 3D)"
+                            : k == Back ? " (z = lz; 3D)"
+                                        : ""));
+    PetscCall(PetscOptionsEList(opt, help, "", bc_names, 5, bc_names[bc[k]], &bc[k], &set_bc[k]));
   }
   PetscCall(PetscOptionsString("-effects",
                                "Comma list of effects: gravity,viscosity,interface,surface_tension,diffusion",
@@ -93,16 +104,21 @@ PetscErrorCode SceneFromOptions(Scene *s) {
   PetscCall(PetscOptionsReal("-ambient_nu",
                              "Kinematic viscosity of the ambient fluid [m^2/s] (effect viscosity)", "",
                              s->ambient.nu, &s->ambient.nu, NULL));
-  PetscCall(OptionsRealArray(PetscOptionsObject, "-dense_region",
-                             "Box(es) of dense fluid x0,y0,x1,y1[,x0,y0,x1,y1...] [m]", region, 0, &nregion,
-                             &set_region));
-  PetscCall(OptionsRealArray(PetscOptionsObject, "-dense_circle",
-                             "Disc(s) of dense fluid cx,cy,r[,cx,cy,r...] [m]", circle, 0, &ncircle,
-                             &set_circle));
+  PetscCall(
+      OptionsRealArray(PetscOptionsObject, "-dense_region",
+                       "Box(es) of dense fluid x0,y0,x1,y1[,...] [m]; in 3D x0,y0,z0,x1,y1,z1[,...], or "
+                       "one x0,y0,x1,y1 through the whole depth",
+                       region, 0, &nregion, &set_region));
+  PetscCall(
+      OptionsRealArray(PetscOptionsObject, "-dense_circle",
+                       "Disc(s) of dense fluid cx,cy,r[,...] [m]; in 3D spheres cx,cy,cz,r[,...], or one "
+                       "cylinder cx,cy,r along z",
+                       circle, 0, &ncircle, &set_circle));
   PetscCall(
       OptionsRealArray(PetscOptionsObject, "-dense_ellipse",
                        "Ellipse(s) of dense fluid cx,cy,rx,ry[,...], semi-axes rx along x and ry along y [m] "
-                       "(an oscillating drop)",
+                       "(an oscillating drop); in 3D ellipsoids cx,cy,cz,rx,ry,rz[,...], or one elliptic "
+                       "cylinder cx,cy,rx,ry along z",
                        ellipse, 0, &nellipse, &set_ellipse));
   PetscCall(PetscOptionsReal("-surface_tension_sigma",
                              "Surface tension coefficient [N/m] (effect surface_tension)", "", s->sigma,
@@ -123,7 +139,7 @@ PetscErrorCode SceneFromOptions(Scene *s) {
 
   s->name = name;
   s->initial_flow = (Scene::InitialFlow)flow;
-  for (int k = 0; k < 4; ++k) s->bc[k] = (Bc)bc[k];
+  for (int k = 0; k < 6; ++k) s->bc[k] = (Bc)bc[k];
   for (const auto &e : SplitList(effects)) s->effects.Add(e);
   PetscCall(EffectsValidate(s->effects));
 
@@ -131,6 +147,10 @@ PetscErrorCode SceneFromOptions(Scene *s) {
                                  "-options_file petsc_options/scenes/lock_exchange.opts");
   PetscCall(OptionRequirePositive("-domain_lx", s->lx));
   PetscCall(OptionRequirePositive("-domain_ly", s->ly));
+  PetscCall(OptionRequireNonNegative("-domain_lz", s->lz));
+  for (int k : {(int)Front, (int)Back})
+    DcCheckInput(s->ThreeD() || !set_bc[k],
+                 "option -bc_%s: needs -domain_lz (the front and back sides of a 3D scene)", side_names[k]);
   DcCheckInput(set_tend, "option -t_end is required (end time [s])");
   PetscCall(OptionRequirePositive("-t_end", s->t_end));
   PetscCall(OptionRequirePositive("-dense_rho", s->dense.rho));
@@ -145,6 +165,7 @@ PetscErrorCode SceneFromOptions(Scene *s) {
     const char *range;
   } sane[] = {{"-domain_lx", s->lx, 1e-6, 1e6, "1e-6 to 1e6 m"},
               {"-domain_ly", s->ly, 1e-6, 1e6, "1e-6 to 1e6 m"},
+              {"-domain_lz", s->ThreeD() ? s->lz : 1.0, 1e-6, 1e6, "1e-6 to 1e6 m"},
               {"-dense_rho", s->dense.rho, 1e-3, 1e5, "1e-3 to 1e5 kg/m^3"},
               {"-dense_nu", s->dense.nu, 0, 1e2, "0 to 100 m^2/s"},
               {"-ambient_nu", s->ambient.nu, 0, 1e2, "0 to 100 m^2/s"},
@@ -162,6 +183,9 @@ PetscErrorCode SceneFromOptions(Scene *s) {
   DcCheckInput(s->lx / s->ly <= 1e5 && s->ly / s->lx <= 1e5,
                "options -domain_lx %.6g, -domain_ly %.6g: an aspect ratio above 1e5", (double)s->lx,
                (double)s->ly);
+  DcCheckInput(!s->ThreeD() || (s->lz / s->lx <= 1e5 && s->lx / s->lz <= 1e5),
+               "options -domain_lx %.6g, -domain_lz %.6g: an aspect ratio above 1e5", (double)s->lx,
+               (double)s->lz);
   if (!s->effects.Has("viscosity")) s->dense.nu = s->ambient.nu = 0;
   if (s->effects.Has("gravity")) {
     PetscCall(OptionRequireNonNegative("-gravity", s->gravity));
@@ -170,8 +194,9 @@ PetscErrorCode SceneFromOptions(Scene *s) {
                  "-effects)");
   } else
     s->gravity = s->gravity_x = 0;
-  // Periodic boundaries pair up: left with right, bottom with top (which pairs a method provides, it checks).
-  for (int k : {(int)Left, (int)Bottom})
+  // Periodic boundaries pair up: left with right, bottom with top, front with back (which pairs a method
+  // provides, it checks).
+  for (int k : {(int)Left, (int)Bottom, (int)Front})
     DcCheckInput((s->bc[k] == Bc::Periodic) == (s->bc[k + 1] == Bc::Periodic),
                  "options -bc_%s %s and -bc_%s %s: periodic needs both sides periodic", side_names[k],
                  bc_names[(int)s->bc[k]], side_names[k + 1], bc_names[(int)s->bc[k + 1]]);
@@ -196,16 +221,29 @@ PetscErrorCode SceneFromOptions(Scene *s) {
                  "option -ambient_rho: a single-fluid scene needs a fluid (got 0 = void)");
   }
   if (set_region) {
-    DcCheckInput(nregion > 0 && nregion % 4 == 0,
-                 "option -dense_region: needs 4 numbers per box x0,y0,x1,y1 (got %d numbers)", (int)nregion);
-    for (PetscInt k = 0; k < nregion; k += 4) {
-      Box b{region[k], region[k + 1], region[k + 2], region[k + 3]};
+    // In 3D, 6 numbers a box; 4 numbers, one box through the whole depth.
+    const bool deep = s->ThreeD() && nregion != 4;
+    const int per = deep ? 6 : 4;
+    DcCheckInput(
+        nregion > 0 && nregion % per == 0,
+        deep ? "option -dense_region: needs 6 numbers per box x0,y0,z0,x1,y1,z1 in a 3D scene, or 4 for "
+               "one box through the whole depth (got %d numbers)"
+             : "option -dense_region: needs 4 numbers per box x0,y0,x1,y1 (got %d numbers)",
+        (int)nregion);
+    for (PetscInt k = 0; k < nregion; k += per) {
+      const PetscReal *r = region + k;
+      Box b = deep ? Box{r[0], r[1], r[3], r[4], r[2], r[5]} : Box{r[0], r[1], r[2], r[3]};
       DcCheckInput(b.x0 < b.x1 && b.y0 < b.y1,
                    "option -dense_region: box %.6g,%.6g,%.6g,%.6g needs x0 < x1 and y0 < y1", (double)b.x0,
                    (double)b.y0, (double)b.x1, (double)b.y1);
       DcCheckInput(b.x0 >= 0 && b.y0 >= 0 && b.x1 <= s->lx && b.y1 <= s->ly,
                    "option -dense_region: box %.6g,%.6g,%.6g,%.6g lies outside the domain [0,%.6g]x[0,%.6g]",
                    (double)b.x0, (double)b.y0, (double)b.x1, (double)b.y1, (double)s->lx, (double)s->ly);
+      DcCheckInput(!deep || (b.z0 < b.z1 && b.z0 >= 0 && b.z1 <= s->lz),
+                   "option -dense_region: box %.6g,%.6g,%.6g,%.6g,%.6g,%.6g needs 0 <= z0 < z1 <= %.6g "
+                   "(-domain_lz)",
+                   (double)r[0], (double)r[1], (double)r[2], (double)r[3], (double)r[4], (double)r[5],
+                   (double)s->lz);
       s->dense_regions.push_back(b);
     }
   }
@@ -217,8 +255,11 @@ PetscErrorCode SceneFromOptions(Scene *s) {
         (double)s->lx, (double)s->ly);
     // Slip walls are the symmetry lines of one vortex (k = pi / L); periodic sides hold a period of four
     // (k = 2 pi / L; Scene::TaylorGreenK).
+    DcCheckInput(!s->ThreeD() || std::fabs(s->lz - s->lx) <= 1e-12 * s->lx,
+                 "option -initial_flow taylor_green: needs a cube (-domain_lx %.6g, -domain_lz %.6g)",
+                 (double)s->lx, (double)s->lz);
     const Bc kind = s->bc[0] == Bc::Periodic ? Bc::Periodic : Bc::Slip;
-    for (int k = 0; k < 4; ++k)
+    for (int k = 0; k < (s->ThreeD() ? 6 : 4); ++k)
       DcCheckInput(s->bc[k] == kind,
                    "option -initial_flow taylor_green: needs -bc_%s %s like -bc_left (is %s): slip walls or "
                    "periodic sides all round",
@@ -227,33 +268,41 @@ PetscErrorCode SceneFromOptions(Scene *s) {
   } else
     DcCheckInput(!set_u0, "option -initial_flow_u0 needs -initial_flow taylor_green");
 
-  if (set_circle) {
-    DcCheckInput(ncircle > 0 && ncircle % 3 == 0,
-                 "option -dense_circle: needs 3 numbers per disc cx,cy,r (got %d numbers)", (int)ncircle);
-    for (PetscInt k = 0; k < ncircle; k += 3) {
-      Circle c{circle[k], circle[k + 1], circle[k + 2], circle[k + 2]};
-      DcCheckInput(c.r > 0, "option -dense_circle: radius %.6g must be > 0", (double)c.r);
-      DcCheckInput(
-          Fits(c.cx, c.r, s->lx, s->PeriodicX()) && Fits(c.cy, c.r, s->ly, s->PeriodicY()),
-          "option -dense_circle: disc %.6g,%.6g,%.6g lies outside the domain [0,%.6g]x[0,%.6g] (across "
-          "a periodic side: centre inside, diameter at most the period)",
-          (double)c.cx, (double)c.cy, (double)c.r, (double)s->lx, (double)s->ly);
-      s->dense_circles.push_back(c);
-    }
-  }
-  if (set_ellipse) {
-    DcCheckInput(nellipse > 0 && nellipse % 4 == 0,
-                 "option -dense_ellipse: needs 4 numbers per ellipse cx,cy,rx,ry (got %d numbers)",
-                 (int)nellipse);
-    for (PetscInt k = 0; k < nellipse; k += 4) {
-      Circle c{ellipse[k], ellipse[k + 1], ellipse[k + 2], ellipse[k + 3]};
-      DcCheckInput(c.r > 0 && c.ry > 0, "option -dense_ellipse: semi-axes %.6g,%.6g must be > 0", (double)c.r,
-                   (double)c.ry);
-      DcCheckInput(
-          Fits(c.cx, c.r, s->lx, s->PeriodicX()) && Fits(c.cy, c.ry, s->ly, s->PeriodicY()),
-          "option -dense_ellipse: ellipse %.6g,%.6g,%.6g,%.6g lies outside the domain [0,%.6g]x[0,%.6g] "
-          "(across a periodic side: centre inside, axis at most the period)",
-          (double)c.cx, (double)c.cy, (double)c.r, (double)c.ry, (double)s->lx, (double)s->ly);
+  // Discs and ellipses (in 3D spheres and ellipsoids, or one cylinder through the whole depth).
+  for (const bool disc : {true, false}) {
+    if (!(disc ? set_circle : set_ellipse)) continue;
+    const PetscReal *v = disc ? circle : ellipse;
+    const PetscInt n = disc ? ncircle : nellipse;
+    const char *opt = disc ? "-dense_circle" : "-dense_ellipse";
+    const int flat = disc ? 3 : 4, deep_per = disc ? 4 : 6;
+    const bool deep = s->ThreeD() && n != flat;
+    const int per = deep ? deep_per : flat;
+    DcCheckInput(n > 0 && n % per == 0, "option %s: needs %d numbers per %s %s (got %d numbers)", opt, per,
+                 deep ? (disc ? "sphere" : "ellipsoid") : (disc ? "disc" : "ellipse"),
+                 deep   ? (disc ? "cx,cy,cz,r" : "cx,cy,cz,rx,ry,rz")
+                 : disc ? "cx,cy,r"
+                        : "cx,cy,rx,ry",
+                 (int)n);
+    for (PetscInt k = 0; k < n; k += per) {
+      const PetscReal *e = v + k;
+      Circle c = disc ? (deep ? Circle{e[0], e[1], e[3], e[3], e[2], e[3]} : Circle{e[0], e[1], e[2], e[2]})
+                      : (deep ? Circle{e[0], e[1], e[3], e[4], e[2], e[5]} : Circle{e[0], e[1], e[2], e[3]});
+      DcCheckInput(c.r > 0 && c.ry > 0 && c.rz > 0, "option %s: semi-axes %.6g,%.6g must be > 0", opt,
+                   (double)c.r, (double)(deep && !disc ? c.rz : c.ry));
+      char shape[160], domain[96];
+      std::snprintf(shape, sizeof shape, "%s", "");
+      for (int q = 0; q < per; ++q)
+        std::snprintf(shape + std::strlen(shape), sizeof shape - std::strlen(shape), "%s%.6g", q ? "," : "",
+                      (double)e[q]);
+      std::snprintf(domain, sizeof domain, "[0,%.6g]x[0,%.6g]", (double)s->lx, (double)s->ly);
+      if (s->ThreeD())
+        std::snprintf(domain + std::strlen(domain), sizeof domain - std::strlen(domain), "x[0,%.6g]",
+                      (double)s->lz);
+      DcCheckInput(Fits(c.cx, c.r, s->lx, s->PeriodicX()) && Fits(c.cy, c.ry, s->ly, s->PeriodicY()) &&
+                       (!deep || Fits(c.cz, c.rz, s->lz, s->PeriodicZ())),
+                   "option %s: %s %s lies outside the domain %s (across a periodic side: centre inside, axis "
+                   "at most the period)",
+                   opt, deep ? (disc ? "sphere" : "ellipsoid") : (disc ? "disc" : "ellipse"), shape, domain);
       s->dense_circles.push_back(c);
     }
   }
@@ -295,7 +344,9 @@ void SceneDefine(const Scene &s, Definition *d) {
   d->Add("-scene", s.name);
   d->Add("-domain_lx", s.lx);
   d->Add("-domain_ly", s.ly);
-  for (int k = 0; k < 4; ++k) d->Add(std::string("-bc_") + side_names[k], bc_names[(int)s.bc[k]]);
+  if (s.ThreeD()) d->Add("-domain_lz", s.lz); // a 2D scene's definition as before 3D
+  for (int k = 0; k < (s.ThreeD() ? 6 : 4); ++k)
+    d->Add(std::string("-bc_") + side_names[k], bc_names[(int)s.bc[k]]);
   d->Add("-effects", s.effects.Joined());
   d->Add("-gravity", s.gravity);
   d->Add("-gravity_x", s.gravity_x);
@@ -310,8 +361,14 @@ void SceneDefine(const Scene &s, Definition *d) {
     return t.empty() ? std::string("none") : t;
   };
   std::vector<double> boxes, ellipses;
-  for (const auto &b : s.dense_regions) boxes.insert(boxes.end(), {b.x0, b.y0, b.x1, b.y1});
-  for (const auto &c : s.dense_circles) ellipses.insert(ellipses.end(), {c.cx, c.cy, c.r, c.ry});
+  for (const auto &b : s.dense_regions) {
+    boxes.insert(boxes.end(), {b.x0, b.y0, b.x1, b.y1});
+    if (s.ThreeD()) boxes.insert(boxes.end(), {b.z0, b.z1});
+  }
+  for (const auto &c : s.dense_circles) {
+    ellipses.insert(ellipses.end(), {c.cx, c.cy, c.r, c.ry});
+    if (s.ThreeD()) ellipses.insert(ellipses.end(), {c.cz, c.rz});
+  }
   d->Add("-dense_region", list(boxes));
   d->Add("-dense_ellipse", list(ellipses)); // discs too, as ellipses of equal semi-axes
   d->Add("-surface_tension_sigma", s.sigma);

@@ -12,7 +12,7 @@
 namespace dcflow {
 
 enum class Bc { Wall, Slip, Outflow, Open, Periodic };
-enum Side { Left = 0, Right = 1, Bottom = 2, Top = 3 };
+enum Side { Left = 0, Right = 1, Bottom = 2, Top = 3, Front = 4, Back = 5 }; // front: z = 0, back: z = lz
 const char *BcName(Bc b);
 const char *SideName(int side);
 
@@ -21,25 +21,30 @@ struct Fluid {
   PetscReal Mu() const { return rho * nu; }
 };
 
+// A box of dense fluid; in a 3D scene its z range, by default the whole depth.
 struct Box {
-  PetscReal x0, y0, x1, y1;
-  bool Contains(PetscReal x, PetscReal y) const { return x >= x0 && x <= x1 && y >= y0 && y <= y1; }
+  PetscReal x0, y0, x1, y1, z0 = -HUGE_VAL, z1 = HUGE_VAL;
+  bool Contains(PetscReal x, PetscReal y, PetscReal z = 0) const {
+    return x >= x0 && x <= x1 && y >= y0 && y <= y1 && z >= z0 && z <= z1;
+  }
 };
 
 // A disc of radius r (-dense_circle), or an axis-aligned ellipse with semi-axes r along x and ry along y
-// (-dense_ellipse; ry = r for a disc).
+// (-dense_ellipse; ry = r for a disc). In a 3D scene a sphere or ellipsoid with centre cz and semi-axis rz
+// along z, or, with rz infinite, a cylinder along z through the whole depth.
 struct Circle {
-  PetscReal cx, cy, r, ry;
-  bool Contains(PetscReal x, PetscReal y) const {
-    const PetscReal u = (x - cx) / r, v = (y - cy) / ry;
-    return u * u + v * v <= 1;
+  PetscReal cx, cy, r, ry, cz = 0, rz = HUGE_VAL;
+  bool Contains(PetscReal x, PetscReal y, PetscReal z = 0) const {
+    const PetscReal u = (x - cx) / r, v = (y - cy) / ry, w = (z - cz) / rz;
+    return u * u + v * v + w * w <= 1;
   }
 };
 
 struct Scene {
   std::string name = "custom";
   PetscReal lx = 0, ly = 0;
-  std::array<Bc, 4> bc{Bc::Wall, Bc::Wall, Bc::Wall, Bc::Wall};
+  PetscReal lz = 0; // > 0: a 3D scene, z from 0 to lz (-domain_lz); 0: 2D
+  std::array<Bc, 6> bc{Bc::Wall, Bc::Wall, Bc::Wall, Bc::Wall, Bc::Wall, Bc::Wall}; // front, back: 3D only
   PetscReal gravity = 0; // [m/s^2], acting in -y; 0 when the gravity effect is not listed
   // [m/s^2], the body force along +x (effect gravity): a tilted channel, or the pressure drop that drives a
   // periodic channel flow (Poiseuille); not balanced by the hydrostatic split of the y part.
@@ -63,12 +68,14 @@ struct Scene {
   bool Void() const { return ambient.rho == 0; }
   bool PeriodicX() const { return bc[Left] == Bc::Periodic; }
   bool PeriodicY() const { return bc[Bottom] == Bc::Periodic; }
+  bool PeriodicZ() const { return ThreeD() && bc[Front] == Bc::Periodic; }
+  bool ThreeD() const { return lz > 0; }
   // Wavenumber of -initial_flow taylor_green: one vortex between slip walls, a period of four between
   // periodic sides.
   double TaylorGreenK() const { return (PeriodicX() ? 2 : 1) * M_PI / lx; }
   bool TwoPhase() const { return effects.Has("interface") || effects.Has("diffusion"); }
   // Dense fraction (0 or 1) at a point: inside any dense region.
-  bool InDense(PetscReal x, PetscReal y) const;
+  bool InDense(PetscReal x, PetscReal y, PetscReal z = 0) const;
 };
 
 // Reads and validates the scene options (prints their -help).

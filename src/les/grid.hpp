@@ -23,7 +23,7 @@ struct LesGrid {
   PetscInt nx = 0, ny = 0, xs = 0, ys = 0, xm = 0, ym = 0;
   PetscInt sw = 2; // ghost width: 2, or 3 with surface tension (the 7-cell height-function columns)
   PetscReal dx = 0, dy = 0, lx = 0, ly = 0;
-  std::array<Bc, 4> bc{};
+  std::array<Bc, 6> bc{};            // the scene's; front and back unused in 2D
   bool periodic[2] = {false, false}; // x (left/right), y (bottom/top)
   // Convective outflow: the outlet velocities on the right, u(nx, j), in column nx-1 of Ubl[0], and on the
   // top, v(i, ny), in row ny-1 of Ubl[1] (ghosted cell vectors set by the method's outflow condition, read by

@@ -214,6 +214,9 @@ PetscErrorCode LesMethod::SetUp(const Scene &scene) {
                  "option -bc_%s %s: method les provides wall, slip and outflow (an open free surface is the "
                  "interface with a light ambient fluid, e.g. air)",
                  SideName(k), BcName(scene.bc[k]));
+  DcCheckInput(!scene.ThreeD(),
+               "option -domain_lz %.6g: method les runs 2D scenes so far (its 3D grid is being built)",
+               (double)scene.lz);
   DcCheckInput(!scene.PeriodicY() || !scene.effects.Has("gravity"),
                "option -bc_bottom periodic: effect gravity acts along -y, and a column periodic in y has no "
                "floor to carry the weight (drop gravity from -effects, or make bottom and top walls)");

@@ -294,6 +294,9 @@ PetscErrorCode SphMethod::SetUp(const Scene &scene_in) {
   for (int k = 0; k < 3; ++k)
     DcCheckInput(scene.bc[k] != Bc::Open, "option -bc_%s open: method sph has a free surface on the top only",
                  SideName(k));
+  DcCheckInput(!scene.ThreeD(),
+               "option -domain_lz %.6g: method sph runs 2D scenes (a 3D scene runs under -method les)",
+               (double)scene.lz);
   DcCheckInput(!scene.PeriodicY(),
                "option -bc_bottom periodic: method sph provides periodic sides left and right only");
   s_.periodic = scene.PeriodicX();

@@ -40,6 +40,33 @@ int main(int argc, char **argv) {
   CHECK_NEAR(s.T_scale, std::sqrt(2 * 9.81 / 0.1), 1e-12);
   CHECK(s.Void());
 
+  // A 3D scene (-domain_lz): a box through the whole depth from 4 numbers, a 3D box from 6; a sphere from 4
+  // numbers, one cylinder along z from 3; ellipsoids from 6; front/back periodic wraps the shapes in z.
+  const std::string lock3 = std::string(lock) + " -domain_lz 0.1";
+  CHECK(Parse(lock3, &s) == 0);
+  CHECK(s.ThreeD() && s.bc[Front] == Bc::Wall && s.bc[Back] == Bc::Wall);
+  CHECK(s.InDense(0.1, 0.1, 0.0) && s.InDense(0.1, 0.1, 0.1) && !s.InDense(0.5, 0.1, 0.05));
+  CHECK(Parse(lock3 + " -dense_region 0,0,0.02,0.3,0.2,0.05", &s) == 0);
+  CHECK(s.InDense(0.1, 0.1, 0.03) && !s.InDense(0.1, 0.1, 0.01) && !s.InDense(0.1, 0.1, 0.06));
+  CHECK_NEAR(s.H, 0.2, 1e-15);
+  CHECK(Parse(lock3 + " -dense_region 0,0,0,0.3,0.2,0.05,1,0,0.05,1.3,0.2,0.1", &s) == 0); // two 3D boxes
+  CHECK(s.dense_regions.size() == 2 && s.InDense(1.1, 0.1, 0.07) && !s.InDense(1.1, 0.1, 0.02));
+  const std::string drop3 =
+      "-domain_lx 1 -domain_ly 1 -domain_lz 1 -effects interface -dense_rho 1 -ambient_rho 1 "
+      "-t_end 1 ";
+  CHECK(Parse(drop3 + "-dense_circle 0.5,0.5,0.5,0.2", &s) == 0); // a sphere
+  CHECK(s.InDense(0.5, 0.5, 0.65) && !s.InDense(0.5, 0.5, 0.75) && !s.InDense(0.65, 0.65, 0.65));
+  CHECK(Parse(drop3 + "-dense_circle 0.5,0.5,0.2", &s) == 0); // one cylinder along z
+  CHECK(s.InDense(0.5, 0.5, 0.01) && s.InDense(0.5, 0.65, 0.99) && !s.InDense(0.5, 0.75, 0.5));
+  CHECK(Parse(drop3 + "-dense_ellipse 0.5,0.5,0.5,0.3,0.2,0.1", &s) == 0); // an ellipsoid
+  CHECK(s.InDense(0.75, 0.5, 0.5) && s.InDense(0.5, 0.65, 0.5) && !s.InDense(0.5, 0.5, 0.65));
+  CHECK(Parse(drop3 + "-dense_circle 0.5,0.5,0.05,0.2 -bc_front periodic -bc_back periodic", &s) == 0);
+  CHECK(s.InDense(0.5, 0.5, 0.9) && !s.InDense(0.5, 0.5, 0.7)); // wrapped across z = 0
+  CHECK(Parse(drop3 + "-initial_flow taylor_green -initial_flow_u0 1 -effects viscosity -bc_left periodic "
+                      "-bc_right periodic -bc_bottom periodic -bc_top periodic -bc_front periodic "
+                      "-bc_back periodic",
+              &s) == 0);
+
   // Bad input is refused (the CLI tests check the messages).
   PetscCall(PetscPushErrorHandler(PetscIgnoreErrorHandler, NULL));
   const char *bad[] = {
@@ -52,11 +79,18 @@ int main(int argc, char **argv) {
       "-effects gravity,viscosity,interfaec",                                 // unknown effect
       "-effects gravity,viscosity,interface,interface",                       // repeated
       "-effects gravity,viscosity,interface,diffusion -diffusion_kappa 1e-9", // mutually exclusive
-      "-surface_tension_sigma 0.07", // option of an effect that is not listed
-      "-dense_rho 990",              // dense lighter than ambient
-      "-t_end -1",                   // negative end time
-      "-ambient_rho -1",             // negative density
-      "-gravity 0",                  // gravity listed but zero
+      "-surface_tension_sigma 0.07",                       // option of an effect that is not listed
+      "-dense_rho 990",                                    // dense lighter than ambient
+      "-t_end -1",                                         // negative end time
+      "-ambient_rho -1",                                   // negative density
+      "-gravity 0",                                        // gravity listed but zero
+      "-bc_front slip",                                    // a 3D side in a 2D scene
+      "-domain_lz -0.1",                                   // negative depth
+      "-domain_lz 0.1 -dense_region 0,0,0,0.3,0.2",        // neither 4 nor 6 numbers a box
+      "-domain_lz 0.1 -dense_region 0,0,0.05,0.3,0.2,0.2", // outside in z
+      "-domain_lz 0.1 -dense_circle 0.5,0.1,0.05,0.1",     // a sphere outside in z
+      "-domain_lz 0.1 -bc_front periodic",                 // periodic alone
+      "-domain_lz 0.1 -initial_flow taylor_green -initial_flow_u0 1", // not a cube
   };
   for (const char *b : bad) {
     PetscErrorCode ierr = Parse(std::string(lock) + " " + b, &s);
