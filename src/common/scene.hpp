@@ -70,6 +70,7 @@ struct Scene {
   bool PeriodicY() const { return bc[Bottom] == Bc::Periodic; }
   bool PeriodicZ() const { return ThreeD() && bc[Front] == Bc::Periodic; }
   bool ThreeD() const { return lz > 0; }
+  int Sides() const { return ThreeD() ? 6 : 4; } // the entries of bc that are sides of the domain
   // Wavenumber of -initial_flow taylor_green: one vortex between slip walls, a period of four between
   // periodic sides.
   double TaylorGreenK() const { return (PeriodicX() ? 2 : 1) * M_PI / lx; }

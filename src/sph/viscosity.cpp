@@ -262,7 +262,7 @@ public:
   PetscErrorCode SetUp(SphState &s) override {
     PetscFunctionBeginUser;
     const Scene &sc = *s.scene;
-    DcCheckInput(wallfn_ == 0 || std::count(sc.bc.begin(), sc.bc.end(), Bc::Wall) > 0,
+    DcCheckInput(wallfn_ == 0 || std::count(sc.bc.begin(), sc.bc.begin() + sc.Sides(), Bc::Wall) > 0,
                  "option -sph_wall_function %s: the scene has no no-slip wall (-bc_* wall)",
                  wallfn_names[wallfn_]);
     s.ctx.wall_function = wallfn_ == 1;
