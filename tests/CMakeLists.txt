@@ -8,8 +8,8 @@ set(OPTS ${PROJECT_SOURCE_DIR}/petsc_options)
 set(RUN_ENV OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1)
 
 # A test that runs 2 ranks (label mpi2, or "-n 2" among its arguments) takes both of ctest -j2's slots: two such
-# tests side by side put four busy-polling MPI ranks on two cores (2026-12-14: the ratio-1000 seiche took 489 s
-# in CI to t = 1.6 s, against 121 s alone to t = 2 s).
+# tests side by side put four busy-polling MPI ranks on two cores (the ratio-1000 seiche once took 489 s in CI to
+# t = 1.6 s, against 121 s alone to t = 2 s).
 function(dcflow_test name labels)
   add_test(NAME ${name} COMMAND ${ARGN} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set(procs 1)
@@ -62,7 +62,7 @@ foreach(n 1 2)
 endforeach()
 # The SGS models on hand-set fields (tests/unit/test_sgs.cpp; issue 3's dynamic-Smagorinsky verification, hence
 # also label verification); the 1- and 2-rank fingerprints agree to 1e-10 relative (sums over the cells differ in
-# order only). Measured 2026-12-13: the dynamic model's nu_t in a laminar shear is 0 in the interior (C = 1 would
+# order only). Measured: the dynamic model's nu_t in a laminar shear is 0 in the interior (C = 1 would
 # give 2.15e-3 m^2/s); a shear with eddies tilted against it gives a mean coefficient +2.04e-4 (positive); the
 # total viscosity nu + nu_t never falls below 0 (min 0 where clipped: 37 of 4 096 cells of a random field).
 # (No ';' in the script: CMake would split the argument there.)
@@ -70,7 +70,7 @@ dcflow_test(unit_sgs_n1 "unit;verification" ${MPIRUN} -n 1 $<TARGET_FILE:test_sg
 dcflow_test(unit_sgs_n2 "unit;verification;mpi2" ${MPIRUN} -n 2 $<TARGET_FILE:test_sgs>)
 # The dynamic coefficient against an independent serial Germano-Lilly evaluation on analytic fields
 # (tests/unit/test_sgs_germano.cpp): nu_t cell by cell (interior cells; and every cell of a box with slip walls),
-# the SGS dissipation sum nu_t |S|^2 and CoefMean (sgs_coef_mean) to 1e-10 relative. Measured 2026-12-23: 6.7e-14
+# the SGS dissipation sum nu_t |S|^2 and CoefMean (sgs_coef_mean) to 1e-10 relative. Measured: 6.7e-14
 # at worst; with the coefficient's 0.5 changed to 1.5 in sgs.cpp, nu_t off by 2.0 (relative), the dissipation
 # and CoefMean by x 3.00. < 1 s.
 dcflow_test(unit_sgs_germano_n1 "unit;verification" ${MPIRUN} -n 1 $<TARGET_FILE:test_sgs_germano>)
@@ -205,7 +205,7 @@ set_tests_properties(output_plot_compare PROPERTIES FIXTURES_REQUIRED "les_outpu
 
 # --- validation: lock exchange, coarse (the paper's grid runs in bench/) ----------------------------------------
 # Fr = U / sqrt(g'H) in [0.40, 0.50]: energy-conserving theory gives 0.5 (Benjamin 1968; Shin, Dalziel & Linden
-# 2004); real currents at Re ~ 1e4 run a few percent to ~15 % slower (no-slip floor). Measured 2026-12-13: Fr 0.4651
+# 2004); real currents at Re ~ 1e4 run a few percent to ~15 % slower (no-slip floor). Measured: Fr 0.4651
 # at 200 x 20, the dense mass kept to 2.0e-11 relative, f in [0, 1].
 dcflow_test(validation_lock_exchange_les "validation;mpi2" ${DCTEST} run --dcflow ${DCFLOW}
             --mpiexec "${MPIRUN_STR}" -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/lock_les
@@ -228,7 +228,7 @@ include(sph/sph.cmake)
 # --- validation: dam break against Martin & Moyce (1952), VOF-LES water/air (ratio 833) --------------------------
 # Mean relative error in Z over the tabulated T the tank allows <= 10 % (the issue's bar; OpenFOAM interFoam on
 # 320 x 120 cells: 11 %). 160 x 60 cells, 2 ranks, ~5 s. The column is released at once (no gate). Measured
-# 6.59 % in 429 steps with the default step limit (-les_dt_gravity measured, 2026-12-13).
+# 6.59 % in 429 steps with the default step limit (-les_dt_gravity measured).
 dcflow_test(validation_dam_break_les "validation;mpi2" ${DCFLOW_PYTHON}
             ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_dam_break.py ${DCFLOW} "${MPIRUN_STR}"
             ${CMAKE_CURRENT_BINARY_DIR}/dam_les -n 2 --max-error 0.10 --
@@ -242,7 +242,7 @@ dcflow_test(validation_dam_break_les_startup "validation;mpi2" ${DCFLOW_PYTHON}
 
 # The same with the PPE on CG + GAMG (solvers/ppe_gamg.opts) at 320 x 120: with GAMG's reused smoothed-aggregation
 # eigenvalue estimate the Chebyshev smoother turned indefinite at t = 0.287 s (DIVERGED_INDEFINITE_PC); the file
-# now has the smoothers estimate their own (2026-12-13). ~30 s on 2 ranks.
+# now has the smoothers estimate their own. ~30 s on 2 ranks.
 dcflow_test(validation_dam_break_les_gamg "validation;mpi2;stability" ${DCFLOW_PYTHON}
             ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_dam_break.py ${DCFLOW} "${MPIRUN_STR}"
             ${CMAKE_CURRENT_BINARY_DIR}/dam_les_gamg -n 2 --max-error 0.10 --
@@ -458,7 +458,7 @@ dcflow_test(cli_ppe_ksp_none cli ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${M
             --out ${CMAKE_CURRENT_BINARY_DIR}/ppe_ksp_none --expect steps=2,2 -- ${LOCK} -ppe_ksp_type none
             -ppe_pc_type lu -max_steps 2)
 # Geometric multigrid on the LES pressure grid (src/les/ppe_multigrid.cpp): the issue's segfaulting options on 1
-# and 2 ranks, and the dam break's 1000:1 jump with the default levels (measured 2026-12-23: 6-7 CG iterations a
+# and 2 ranks, and the dam break's 1000:1 jump with the default levels (measured: 6-7 CG iterations a
 # step at 200 x 20 and 160 x 60, against 88 with one level).
 foreach(n 1 2)
   set(l cli)

@@ -52,7 +52,7 @@ dcflow_test(verification_sph_ppe "verification;mpi2" ${DCFLOW_PYTHON} ${CMAKE_CU
             -gravity 9.81 -effects gravity,interface -sph_dx 0.005 -t_end 1)
 # The same on a moving lock exchange (restarted at t = 3 s from an assembled run, dx = 1 cm), where the walls' fixed
 # rows enter the system: explicit sweeps to -sph_explicit_rtol 1e-6 match the assembled pressure to 2.2e-5 of
-# max |p| (bar 4e-5). With the fixed rows' right-hand sides counted in ||b|| (the stopping test before 2026-12-13)
+# max |p| (bar 4e-5). With the fixed rows' right-hand sides counted in ||b|| (an earlier stopping test)
 # the sweeps stopped early, at 8.0e-5.
 string(REPLACE ";" " " SPH_LOCK_STR "${SPH_LOCK}")
 dcflow_test(verification_sph_ppe_moving "verification;mpi2" sh -c "${MPIRUN_STR} -n 2 ${DCFLOW} ${SPH_LOCK_STR} -sph_dx 0.01 -t_end 3 -output_dir sph_ppe_prep -output_overwrite > /dev/null && ${DCFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sph/check_ppe.py ${DCFLOW} \"${MPIRUN_STR}\" ${CMAKE_CURRENT_BINARY_DIR}/sph_ppe_moving -n 2 --rtol 4e-5 --explicit-rtol 1e-6 -- ${SPH_LOCK_STR} -sph_dx 0.01 -t_end 10 -restart sph_ppe_prep/checkpoint.h5")
@@ -64,7 +64,7 @@ dcflow_test(cli_sph_contrast_restart cli ${DCTEST} error --match "-sph_density_c
 # from the source, linearly (a source x 0.9 scaled A by 0.904; the rest is the walls' Neumann condition). A
 # hydrostatic tank's does not: the dummy walls' outer layers or the Neumann walls carry it, and its first-step bed
 # pressure moved by 0.33 % (dummy walls) and 6e-6 relative (Neumann walls) under a source x 0.9. Measured
-# 2026-12-23 with Neumann walls, the corrected gradient and Laplacian (methods/sph_free_surface.opts), Wendland
+# with Neumann walls, the corrected gradient and Laplacian (methods/sph_free_surface.opts), Wendland
 # kernel, h = 1.6 dx: 0.9950 (0.9953 at dx = 1 cm; cubic, h = 1.3 dx: 1.030); with the source x 0.9 in
 # sph_method.cpp: 0.8995. ~2 s.
 dcflow_test(verification_sph_tg_pressure "verification;mpi2" ${DCFLOW_PYTHON}
@@ -130,11 +130,11 @@ dcflow_test(cli_sph_skin_exceeded cli ${DCTEST} run --dcflow ${DCFLOW} --mpiexec
 
 # A fixed step far below the stable one keeps the flow (-sph_residual_time auto): the lock exchange at dx 2 cm,
 # dt = 2e-4 s (6 000 steps, ~25 s on 2 ranks), kinetic energy at t = 1.2 s from 80 % to 110 % of dcflow's VOF-LES
-# (methods/les.opts, 400 x 40, 1 rank: 0.06372 J/m; 2026-12-14). Measured 0.05358 (-15.9 %; 2026-12-15, since the
+# (methods/les.opts, 400 x 40, 1 rank: 0.06372 J/m). Measured 0.05358 (-15.9 %, with the
 # top corners' wall blocks); the adaptive step gives 0.06714 (+5.4 %; at Courant 0.1 / 0.05: 0.06297 / 0.06232).
 # With the projection's residual removed whole every step (-sph_residual_time 0, eq. 6 as written) the pressure
-# grows as 1/dt and the current stalls: 0.00583 (-91 %), and the test fails. Until 2026-12-15 the band was 10 %
-# (measured -3.7 %, eq. 6 as written -27 %): the missing corner blocks let a particle in each top corner be pushed
+# grows as 1/dt and the current stalls: 0.00583 (-91 %), and the test fails. Without the corner blocks
+# the band was 10 % (measured -3.7 %, eq. 6 as written -27 %): their absence let a particle in each top corner be pushed
 # into the corner and put back by the wall guard every step (6 540 times in the 6 000 steps), a pump that drove
 # the flow harder the more steps it took. A longer residual time closes the gap (-sph_residual_time 0.1 / 0.3:
 # 0.06101 / 0.06617); the auto rule (the stable step's limit, 0.03 s here) is not changed (bench/README).
@@ -156,9 +156,9 @@ cli_error(sph_residual_time_negative 1 "option -sph_residual_time: -2 must be >=
 # and maximum <= 1.3 and 1.5 dx (1.03, 1.18). Without the shifting's anti-clumping term (0.2 (W / W(dx))^4) the
 # 1st percentile falls to 0.18 and the minimum to 0.004 dx, while Fr stays in band. The minimum's bound, 0.02 dx,
 # is for that failure only: one light and one dense particle at the interface can pass within 0.07 dx of each
-# other for ~3 rows and part again (the cubic spline's pull-free core). Measured 2026-12-15 over 11 runs at Courant
+# other for ~3 rows and part again (the cubic spline's pull-free core). Measured over 11 runs at Courant
 # numbers 0.19-0.21: minimum 0.067-0.44, three runs below 0.3 (this one 0.067 at t = 3.74 s; the 1st percentile
-# 0.49-0.50 in all); Fr 0.453-0.477. Since the top corners' wall blocks (2026-12-15): Fr 0.4579, minimum 0.416. Under -sph_kernel wendland none (6 runs: minimum >= 0.69, 1st percentile
+# 0.49-0.50 in all); Fr 0.453-0.477. Since the top corners' wall blocks: Fr 0.4579, minimum 0.416. Under -sph_kernel wendland none (6 runs: minimum >= 0.69, 1st percentile
 # >= 0.81), but its Poiseuille flow is 2.9 % fast at h = 1.3 dx, so the cubic spline stays the default.
 dcflow_test(validation_lock_exchange_sph "validation;mpi2;stability" ${DCTEST} run --dcflow ${DCFLOW}
             --mpiexec "${MPIRUN_STR}" -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/lock_sph
@@ -167,7 +167,7 @@ dcflow_test(validation_lock_exchange_sph "validation;mpi2;stability" ${DCTEST} r
             ${SPH_LOCK} -sph_dx 0.01)
 # The paper's device for its small density difference (methods/sph_paper_variant.opts, -sph_density_contrast 7:
 # 7 times the difference under g / 7; Ghasemi et al. 2010 section 5-1) on the default ISPH: g' and the band are
-# unchanged, Fr measured 0.4627 in 732 steps (0.4579 without it; 2026-12-15); the dense mass is the enlarged density's,
+# unchanged, Fr measured 0.4627 in 732 steps (0.4579 without it); the dense mass is the enlarged density's,
 # 0.3 x 0.2 m^2 x (998 + 7 x 14) kg/m^3 = 65.76 kg/m (60.72 at the scene's 1012). With g kept instead of g / 7
 # the front ran sqrt(7) times as fast: Fr 1.217, and the test failed.
 dcflow_test(validation_lock_exchange_sph_contrast "validation;mpi2" ${DCTEST} run --dcflow ${DCFLOW}
@@ -177,9 +177,9 @@ dcflow_test(validation_lock_exchange_sph_contrast "validation;mpi2" ${DCTEST} ru
 # The paper's ISPH at the real ratio (methods/sph_paper.opts: the explicit Farahani PPE, eq. 7 / 8's pair
 # coupling, a search every 50 steps; the stratification's hydrostatic pressure out of the PPE and shifting) at dx
 # 1 cm and dt 5e-4 s (25 times the paper's; 12 200 steps to t/t0 = 5, ~75 s on 2 ranks): Fr over t/t0 in [2, 5]
-# in the band. Measured 0.4798 on 1 and 2 ranks (2026-12-14); 0.4691 on 2 since the heavy fluid's wave bound
-# (2026-12-15: under a fixed -dt the residual time is the stable step's); 0.4658 with the top corners' wall
-# blocks (2026-12-15). The paper's scheme as written (+
+# in the band. Measured 0.4798 on 1 and 2 ranks; 0.4691 on 2 with the heavy fluid's wave bound
+# (under a fixed -dt the residual time is the stable step's); 0.4658 with the top corners' wall
+# blocks. The paper's scheme as written (+
 # sph_paper_literal.opts: g on every particle, no shifting) gives 0.2701, g on every particle with the shifting
 # kept 0.2297: the test fails. Without the shifting alone it stays in band here (0.4322; at dx 7.5 mm and dt 2e-4
 # Fr 0.39).
@@ -189,13 +189,13 @@ dcflow_test(validation_lock_exchange_sph_paper "validation;mpi2" ${DCTEST} run -
             -sph_dx 0.01 -dt 5e-4 -t_end 6.1)
 # Dam break, void above, 5 000 particles (dx = 2 mm, as the paper's Fig. 2): surge front against Martin & Moyce
 # (1952). Measured here: 7.8 % mean relative error in Z on 2 ranks (the issue's target is 5 %: not met);
-# 8.47 % with the pull clipped (-sph_negative_pressure clip, the default with a void ambient since 2026-12-13).
+# 8.47 % with the pull clipped (-sph_negative_pressure clip, the default with a void ambient).
 # The converged gateless solution is itself 7.6 % from the experiment (the VOF-LES at 640 x 240; next test).
 dcflow_test(validation_dam_break_sph "validation;mpi2" ${DCFLOW_PYTHON}
             ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_dam_break.py ${DCFLOW} "${MPIRUN_STR}"
             ${CMAKE_CURRENT_BINARY_DIR}/dam_sph -n 2 --max-error 0.10 -- ${SPH_DAM} -sph_dx 0.002)
 # The same run against the VOF-LES on 160 x 60 (air above) instead of the experiment: the two methods' fronts at
-# Martin & Moyce's T (bench/dam_convergence.py, 2026-12-15: the LES converges to 0.57 % between 320 x 120 and
+# Martin & Moyce's T (bench/dam_convergence.py: the LES converges to 0.57 % between 320 x 120 and
 # 640 x 240, itself 7.6 % from the experiment, +11 % over the release; the ISPH approaches it, 6.6 / 4.9 / 3.5 /
 # 2.8 / 3.0 % at dx 4 / 3 / 2 / 1.5 / 1 mm). Measured 3.69 % against 160 x 60 (2 ranks); the 3 mm run's 5.0 % and
 # the 4 mm run's 5.9 % fail it. Not caught: a pressure correction scaled by 0.9 (2.93 %; the next step's density
@@ -206,7 +206,7 @@ dcflow_test(verification_dam_break_sph_les "verification;mpi2" ${DCFLOW_PYTHON}
             "-options_file ${OPTS}/scenes/dam_break.opts -options_file ${OPTS}/methods/les.opts -les_nx 160 -les_ny 60"
             -- ${SPH_DAM} -sph_dx 0.002)
 # The same with the Smagorinsky sub-particle-scale model (-sph_sgs smagorinsky, Cs 0.12): 5.41 / 5.31 / 5.25 / 5.41 %
-# at dx 5 / 4 / 3 / 2 mm against laminar 4.32 / 5.27 / 6.02 / 8.02 % (2026-12-13): the error no longer grows with
+# at dx 5 / 4 / 3 / 2 mm against laminar 4.32 / 5.27 / 6.02 / 8.02 %: the error no longer grows with
 # resolution; what is left is the gateless release (+14 % at T = 1.19). dx 3 mm here, ~15 s. With the pull
 # clipped (-sph_negative_pressure clip, the default since): 4.72 % at 3 mm, 5.03 % at 2 mm (laminar 8.47 %).
 dcflow_test(validation_dam_break_sph_sgs "validation;mpi2" ${DCFLOW_PYTHON}
@@ -214,7 +214,7 @@ dcflow_test(validation_dam_break_sph_sgs "validation;mpi2" ${DCFLOW_PYTHON}
             ${CMAKE_CURRENT_BINARY_DIR}/dam_sph_sgs -n 2 --max-error 0.06 -- ${SPH_DAM} -sph_dx 0.003 -sph_sgs smagorinsky)
 # The same laminar run with the log-law wall function (-sph_wall_function loglaw): the bed's shear at y+ ~ 100,
 # which the resolved no-slip puts 6 times too low, slows the surge: 6.02 % on 2 ranks (1 rank 6.15 %; to t = 0.37 s
-# 5.98 % over 17 points; 2026-12-14) against 8.47 % without it, which fails the bound.
+# 5.98 % over 17 points) against 8.47 % without it, which fails the bound.
 dcflow_test(validation_dam_break_sph_wall_function "validation;mpi2" ${DCFLOW_PYTHON}
             ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_dam_break.py ${DCFLOW} "${MPIRUN_STR}"
             ${CMAKE_CURRENT_BINARY_DIR}/dam_sph_wall_function -n 2 --max-error 0.07 -- ${SPH_DAM} -sph_dx 0.002
@@ -222,7 +222,7 @@ dcflow_test(validation_dam_break_sph_wall_function "validation;mpi2" ${DCFLOW_PY
 # The cheapest ISPH of the DFSPH comparison (bench/README.md: the dam break at 20 000 particles 1.45-1.86x DFSPH's
 # CPU time on one core): Courant 0.4 with the least skin it needs (1.3), the SGS model, CG + ICC stopped at 1e-4
 # (solvers/ppe_icc_rtol4.opts), at the paper's ~5 000 particles (dx 2 mm), t = 0.25 s: 5.57 % (skin 1.5: 5.55 %,
-# and 5.58 % at rtol 1e-8; 2026-12-14), ~7 s, no step past half the skin. Fails without the SGS model (7.68 %).
+# and 5.58 % at rtol 1e-8), ~7 s, no step past half the skin. Fails without the SGS model (7.68 %).
 dcflow_test(validation_dam_break_sph_fast "validation;mpi2" ${DCFLOW_PYTHON}
             ${CMAKE_CURRENT_SOURCE_DIR}/validation/check_dam_break.py ${DCFLOW} "${MPIRUN_STR}"
             ${CMAKE_CURRENT_BINARY_DIR}/dam_sph_fast -n 2 --max-error 0.06 -- ${SPH_DAM} -sph_dx 0.002 -sph_sgs smagorinsky
@@ -255,7 +255,7 @@ cli_error(sph_surface_tension_void 1 "option -effects surface_tension: method sp
 # -method sph at dx = D / 32 (1 600 particles, 2 ranks, the capillary step: 1 712 steps to t = 1), against
 # Young-Laplace over the snapshots t in [0.1, 0.9]: the pressure jump within 2 % of sigma / R, the curvature
 # within 3 % of 1 / R (R the drop's area-equivalent radius), the drop round to within 1 spacing, and the spurious
-# currents below Ca = u_max mu / sigma = 2.5e-3. Measured 2026-12-13 on 1 rank: jump -1.2 to +0.9 % a snapshot,
+# currents below Ca = u_max mu / sigma = 2.5e-3. Measured on 1 rank: jump -1.2 to +0.9 % a snapshot,
 # curvature +0.8 to +1.5 %, roundness 0.17-0.45 dx, Ca 1.1e-3; with the raw colour and curvature (no
 # smoothing) Ca 5.5e-3; with the force's sign reversed the drop tears apart.
 dcflow_test(verification_sph_static_droplet "verification;mpi2" ${DCFLOW_PYTHON}
@@ -270,7 +270,7 @@ dcflow_test(verification_sph_static_droplet "verification;mpi2" ${DCFLOW_PYTHON}
 # at dx 5 mm, every one within the support of a side wall), kappa 1e-4 m^2/s, to t = 2 s (38 steps at the
 # diffusion limit 0.125 h^2 / kappa): c against the exact erfc((x - 0.1) / (2 sqrt(kappa t))) / 2 of two
 # half-spaces (Crank 1975, The Mathematics of Diffusion, eq. 2.14; the end walls 3.5 diffusion lengths away
-# change it by < 3e-7). Measured 2026-12-23: the largest difference 0.0012 (bound 0.004), the best-fitting kappa
+# change it by < 3e-7). Measured: the largest difference 0.0012 (bound 0.004), the best-fitting kappa
 # 0.991 kappa, the dense volume sum c unchanged to 2.2e-16, the largest step weight 0.535 (c bounded below 1).
 # With the coefficient 2 kappa doubled: 0.083; halved: 0.086; x 1.1: 0.0105; without the walls' images (the first
 # rows beside a wall then diffuse along it at half the rate): 0.0130, best-fitting kappa 0.928. ~2 s.
@@ -283,7 +283,7 @@ dcflow_test(verification_sph_diffusion_erfc "verification;mpi2" ${DCFLOW_PYTHON}
             -- ${SPH_DIFF1D})
 # The dense mass of a moving, mixing current: the miscible lock exchange at kappa 1e-4 m^2/s (diffusion lengths of
 # several spacings), dx 1 cm, 2 ranks, to t = 3 s (191 steps, 78 migrations): sum c over the snapshots unchanged
-# to 1e-13 relative and c in [0, 1]. Measured 2026-12-23: 0 (to the last bit of the sum); with the pair's
+# to 1e-13 relative and c in [0, 1]. Measured: 0 (to the last bit of the sum); with the pair's
 # coefficient taken as (1 + rho0_b / rho0_a) kappa, the form on the mass fraction, which is not antisymmetric in
 # the volume fraction: 5.2e-4. ~8 s.
 dcflow_test(verification_sph_diffusion_mass "verification;mpi2" ${DCFLOW_PYTHON}
@@ -294,7 +294,7 @@ dcflow_test(verification_sph_diffusion_mass "verification;mpi2" ${DCFLOW_PYTHON}
 # The miscible lock exchange as the scene gives it (kappa 1.5e-9 m^2/s) under methods/sph.opts at dx 1 cm against
 # the VOF-LES's miscible front on 200 x 20 cells (methods/les_coarse.opts), 2 ranks, to t = 8 s (t/t0 6.6): the
 # front's Froude number (fitted from t/t0 = 2) and its positions at the paper's t/t0 = 3.7 and 6.6 (Ghasemi et al.
-# 2010, Fig. 6) within 5 %. Measured 2026-12-23: Fr 0.4625 against 0.4608 (+0.37 %), the front +2.58 % and +1.08
+# 2010, Fig. 6) within 5 %. Measured: Fr 0.4625 against 0.4608 (+0.37 %), the front +2.58 % and +1.08
 # %; to t = 12 s Fr 0.4542 against 0.4573 (-0.67 %; on 1 rank 0.4649, +1.7 %: the immiscible lock exchange's
 # Fr, too, parts by 1.4 % between 1 and 2 ranks over those 12 s, its fronts the same to 0.01 % up to t/t0 = 5 and
 # to 0.5 % at 6.6, round-off amplified by the current). At dx 2 cm the ISPH's Fr is 11 % low and the test fails. The
@@ -307,7 +307,7 @@ dcflow_test(verification_lock_exchange_miscible_sph_les "verification;mpi2" ${DC
             "-options_file ${OPTS}/scenes/lock_exchange_miscible.opts -options_file ${OPTS}/methods/les_coarse.opts -t_end 8"
             -- -options_file ${OPTS}/scenes/lock_exchange_miscible.opts -options_file ${OPTS}/methods/sph.opts
             -sph_dx 0.01 -t_end 8)
-# The dense fraction migrates with its particles and reaches the ghosts: 1 and 2 ranks agree (measured 2026-12-23:
+# The dense fraction migrates with its particles and reaches the ghosts: 1 and 2 ranks agree (measured:
 # front and dense mass identical, the kinetic energy 2.2e-9 apart over 127 steps), a restart on 2 ranks repeats
 # the unbroken run to the bit (c in the checkpoint; restarted at step 30 of 60, between two list builds; the run's
 # largest diffusion weight, summary.json, the whole run's) and from 2 ranks to 1 to solver tolerance (c 3.2e-10
@@ -331,7 +331,7 @@ cli_error(sph_diffusion_no_ambient 1 "option -ambient_rho 0: effect diffusion mi
 dcflow_test(mpi2_sph_ranks mpi2 ${DCTEST} ranks --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" --rtol 1e-6
             --out ${CMAKE_CURRENT_BINARY_DIR}/sph_ranks -- ${SPH_DAM} -sph_dx 0.004 -t_end 0.04)
 # The Smagorinsky sub-particle-scale model on 1 and 2 ranks (its eddy viscosity is a second neighbour sum, taken
-# over the ghost halo): the same front and kinetic-energy history to solver tolerance (measured 2026-12-13: the
+# over the ghost halo): the same front and kinetic-energy history to solver tolerance (measured: the
 # front identical, the kinetic energy 2.1e-10 apart).
 dcflow_test(mpi2_sph_sgs_ranks mpi2 ${DCTEST} ranks --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" --rtol 1e-6
             --out ${CMAKE_CURRENT_BINARY_DIR}/sph_sgs_ranks -- ${SPH_DAM} -sph_dx 0.004 -t_end 0.04
@@ -400,8 +400,8 @@ dcflow_test(restart_sph_2to1 "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLO
 # Dam break through the wall impact, the overturning wave and its plunge onto the bed, to t = 1.5 s (1 250
 # particles): no NaN, no particle lost, no fluid particle ever beyond a wall (diag in_wall: the particle shifting
 # may cover at most half a particle's distance to a wall), no spray (u_max <= 5 m/s: Ritter's front speed
-# 2 sqrt(g H) is 2.8 m/s), the step under the Courant bound, the pressure peak finite. Measured 2026-12-13:
-# in_wall 0, u_max 3.43 m/s, p_max 1.5e4 Pa, Courant <= 0.23, 3 121 steps (2026-12-15, with the top corners' wall
+# 2 sqrt(g H) is 2.8 m/s), the step under the Courant bound, the pressure peak finite. Measured:
+# in_wall 0, u_max 3.43 m/s, p_max 1.5e4 Pa, Courant <= 0.23, 3 121 steps (with the top corners' wall
 # blocks: 3.43 m/s, 1.19e4 Pa, 0.24, 3 109 steps). The pull clipped out of the pressure
 # gradient (-sph_negative_pressure clip, the default with a void ambient) is what holds the plunge: with it kept,
 # u_max reached 34 m/s at t = 1 s here, and the time step collapsed at dx 5 and 4.5 mm.
@@ -420,14 +420,14 @@ dcflow_test(stability_sph_dt_retry "stability;mpi2" ${DCTEST} run --dcflow ${DCF
 # 0.5 m/s (measured 0.17; the front moves at 0.074 m/s), the interior spacing without clumping or gaps (1st
 # percentile >= 0.4, maximum <= 1.5; measured 0.50, 1.18; the minimum >= 0.02 dx against clumping only, measured
 # 0.41, 0.067 at the interface pair of validation_lock_exchange_sph above before the top corners' wall blocks).
-# u_max 0.175 m/s, 1 536 steps, 29 s (2026-12-15).
+# u_max 0.175 m/s, 1 536 steps, 29 s.
 dcflow_test(stability_sph_lock_t0_20 "stability;mpi2" ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}"
             -n 2 --out ${CMAKE_CURRENT_BINARY_DIR}/sph_lock20 --expect diag.t_over_t0.last=20,21
             --expect diag.mass_dense.relchange=0,1e-12 --expect diag.u_max.max=0,0.5 --expect diag.nn_min.min=0.02,1
             --expect diag.nn_p01.min=0.4,1 --expect diag.nn_max.max=1,1.5 -- ${SPH_LOCK} -sph_dx 0.01 -t_end 24.2)
 # The real saltwater two-layer rest (scenes/stratified_rest.opts, 1012 under 998, g = 9.81) for 10 000 steps (issue
 # 6), dx = 1 cm, 2 ranks, with the initial stratification's hydrostatic pressure taken out (-sph_buoyancy
-# stratified, the default with an ambient fluid since 2026-12-13; stated here all the same): every particle is
+# stratified, the default with an ambient fluid; stated here all the same): every particle is
 # then force-free and stays at rest to round-off (measured u_max 0 over 10 036 steps, 35 s). This holds by
 # construction, and checks the construction: the background profile's bins, the initial pressure and the outer
 # wall layers' continuation must agree with the layers, or the rest moves. With -sph_buoyancy reduced (the ambient
@@ -440,7 +440,7 @@ dcflow_test(stability_sph_rest_salt_1e4 "stability;mpi2" ${DCTEST} run --dcflow 
             -sph_buoyancy stratified -t_end 224)
 # Internal seiche (scenes/internal_seiche.opts, the LES test of tests/verification/flow.cmake), dx = 5 mm (3 200
 # particles), 2 ranks, 41 s: the period within 10 % of linear theory (Lamb 1932: T = 10.59 s). Measured +3.77 %
-# (2026-12-15 with the top corners' wall blocks; +4.25 % without them, +4.92 % under the light phase's wave bound,
+# (with the top corners' wall blocks; +4.25 % without them, +4.92 % under the light phase's wave bound,
 # +5.07 % earlier) with -sph_buoyancy stratified and
 # -sph_pair_density mean (+6.1 % with the paper's pair coefficient; +8.4 % with
 # -sph_buoyancy reduced; the LES 80 x 40 gets +1.5 %). The ISPH damps the
@@ -450,7 +450,7 @@ dcflow_test(verification_seiche_sph "verification;mpi2" ${DCFLOW_PYTHON}
             ${CMAKE_CURRENT_SOURCE_DIR}/verification/check_seiche.py ${DCFLOW} "${MPIRUN_STR}"
             ${CMAKE_CURRENT_BINARY_DIR}/seiche_sph -n 2 --tol 0.10 -- -options_file ${OPTS}/scenes/internal_seiche.opts
             -options_file ${OPTS}/methods/sph.opts -sph_dx 0.005 -sph_buoyancy stratified -output_every 0.25)
-# The top corners of a closed box (2026-12-15): each holds its 3 x 3 block of wall particles, as the bottom ones
+# The top corners of a closed box: each holds its 3 x 3 block of wall particles, as the bottom ones
 # do, so no fluid particle is driven into a top corner. The saltwater seiche (dx 5 mm) to t = 2 s: the wall guard
 # puts no particle back (measured 0 in 180 steps, 2 s; without the corner blocks 406, about two a step from the
 # start: the particle in each top corner, a quarter of its support empty, pushed into it at up to 0.4 m/s) and the
@@ -462,9 +462,9 @@ dcflow_test(verification_sph_closed_corners "verification;mpi2" ${DCTEST} run --
             -t_end 2)
 # The same seiche at the density ratio 10 (1000 under 100, g' = 88 m/s^2; linear theory T = 0.977 s, Lamb 1932 art.
 # 231), dx = 5 mm, 2 ranks, two periods, at Courant 0.1 (half sph.opts's). With the pair's mean density at the
-# interface (-sph_pair_density mean, the default since 2026-12-13) measured +4.81 % (2026-12-15, 2 892 steps, 46 s).
+# interface (-sph_pair_density mean, the default) measured +4.81 % (2 892 steps, 46 s).
 # At sph.opts's Courant 0.2 the light phase's noise gains energy until the step collapses (t = 0.92 s; at 0.19 /
-# 0.21: 1.09 / 0.85 s; 0.15 runs through at +9.05 %): until the top corners' wall blocks (2026-12-15) the particle
+# 0.21: 1.09 / 0.85 s; 0.15 runs through at +9.05 %): until the top corners' wall blocks the particle
 # put back in each top corner every step took that energy out, and Courant 0.2 gave +2.59 %. The period moves
 # with the shifting (A = 1 / 4: -4.14 / +8.42 %) and with the step through the residual's removal
 # (bench/results/seiche_ratio10_shift.md, seiche_ratio10_residual*.md). With the paper's eq. 7 coefficient
@@ -479,8 +479,8 @@ dcflow_test(verification_seiche_sph_ratio10 "verification;mpi2" ${DCFLOW_PYTHON}
             -t_end 2 -sph_cfl 0.1)
 # The seiche of water under air (density ratio 1000, -ambient_rho 1), dx 1 cm, 2 ranks, with methods/sph_large_ratio.opts
 # (g on every particle, no shifting, Courant 0.1): measured -4.58 % from Lamb's period to t = 1.6 s, 1 308 steps,
-# 7.2 s (2026-12-15, with the top corners' wall blocks; -3.80 % without them, and at Courant 0.2 / 0.05 / 0.025:
-# -4.92 / -4.43 / -3.60 %, the measure's scatter on 800 particles; bench/results/seiche_ratio1000_cfl.md). Before the heavy fluid's wave bound (2026-12-15) -3.96 % in
+# 7.2 s (with the top corners' wall blocks; -3.80 % without them, and at Courant 0.2 / 0.05 / 0.025:
+# -4.92 / -4.43 / -3.60 %, the measure's scatter on 800 particles; bench/results/seiche_ratio1000_cfl.md). Before the heavy fluid's wave bound -3.96 % in
 # ~100 s at a 30x shorter step. Fails (measured
 # on 1 rank) with sph.opts alone (the step collapses at t = 0.41 s), with shifting kept (collapse at 0.59 s), with
 # the stratified buoyancy kept (no wave) and with -sph_pair_density paper (step 2).
@@ -491,7 +491,7 @@ dcflow_test(verification_seiche_sph_ratio1000 "verification;mpi2" ${DCFLOW_PYTHO
             -dense_rho 1000 -ambient_rho 1 -output_every 0.025 -t_end 1.6)
 # The dam break as the scene gives it, water under air particles (1000 / 1.2), dx 5 mm (9 600 particles), 2 ranks,
 # to t = 0.25 s with methods/sph_large_ratio.opts: 6.50 % (6.47 % before the top corners' wall blocks) from Martin & Moyce over 15 points in 675 steps, 21 s
-# (2026-12-15; 1 rank to t = 0.4 s through the wall impact: 1 252 steps, u_max 3.3 m/s, p_max 2.1e3 Pa against
+# (1 rank to t = 0.4 s through the wall impact: 1 252 steps, u_max 3.3 m/s, p_max 2.1e3 Pa against
 # rho g H = 2.0e3, no particle in a wall). Under the light phase's wave bound before: 7.10 % in 7 772 steps, 258 s.
 # Fails without the file's -sph_residual_time 1e-3: the step collapses at t = 0.149 s (under the old bound at
 # 0.2126 s), blown up by an entrained air particle in the water's pressure noise.
@@ -519,7 +519,7 @@ set_tests_properties(cli_sph_ambient_auto PROPERTIES PASS_REGULAR_EXPRESSION
 cli_error(sph_pair_density_unknown 1 "Unknown option harmonic for -sph_pair_density" ${SPH_LOCK} -sph_pair_density harmonic)
 # The oscillating drop (scenes/oscillating_drop.opts, R = 0.2, sigma = 1) at Basilisk's density ratio 1000 (outside
 # 0.001), dx = 0.02 (R/10), 2 ranks, two periods: the n = 2 period against Lamb's (1932, art. 275, 2D form; 0.2295
-# s). Measured +3.48 % (2026-12-15, with the top corners' wall blocks; +3.02 % without them; +4.50 % on 1 rank to t = 0.8 s; R/15: +2.41 %; the VOF 64 x 64: +1.37 %); with -sph_pair_density paper a CFL
+# s). Measured +3.48 % (with the top corners' wall blocks; +3.02 % without them; +4.50 % on 1 rank to t = 0.8 s; R/15: +2.41 %; the VOF 64 x 64: +1.37 %); with -sph_pair_density paper a CFL
 # blow-up at step 2 (Courant 49).
 dcflow_test(verification_sph_oscillating_drop_ratio1000 "verification;mpi2" ${DCFLOW_PYTHON}
             ${CMAKE_CURRENT_SOURCE_DIR}/verification/check_oscillating_drop.py ${DCFLOW} "${MPIRUN_STR}"
@@ -543,14 +543,14 @@ set_tests_properties(output_sph_run PROPERTIES FIXTURES_SETUP sph_output)
 set_tests_properties(output_sph_xdmf output_sph_paraview PROPERTIES FIXTURES_REQUIRED sph_output)
 set_tests_properties(output_sph_paraview PROPERTIES SKIP_RETURN_CODE 77)
 # A run stopped by -max_steps writes the stopped step's row to diagnostics.csv beside its checkpoint (rows every 5 s
-# here, so only step 0 and the stop's): the last row is step 5. Before 2026-12-15 it was step 0 (the row came only
-# on the -diagnostics_every cadence), and check_ppe.py's one-step runs found no row once the step changed.
+# here, so only step 0 and the stop's): the last row is step 5, not step 0 (a row only
+# on the -diagnostics_every cadence), which check_ppe.py's one-step runs need.
 dcflow_test(output_max_steps_row mpi2 ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 2 --exit 3
             --out ${CMAKE_CURRENT_BINARY_DIR}/output_max_steps_row --expect diag.step.last=5,5 -- ${SPH_LOCK}
             -sph_dx 0.02 -max_steps 5 -diagnostics_every 5)
 # The last steps to t_end are two halves of the remainder, not a full step and a sliver: the lock exchange at dx 1 cm
-# to t = 3.739 s ends on 2 x 7.99e-3 s after steps of 1.58e-2 s, p_max 35.6 Pa as in the steps before (36.4). Before
-# 2026-12-15 its last step was 2.06e-4 s, whose pressure removed the residual divergence over it: p_max 211 Pa
+# to t = 3.739 s ends on 2 x 7.99e-3 s after steps of 1.58e-2 s, p_max 35.6 Pa as in the steps before (36.4). A last
+# step of 2.06e-4 s, whose pressure removes the residual divergence over it, gave p_max 211 Pa
 # (src/common/driver.cpp). 238 steps, ~4 s.
 dcflow_test(stability_last_step stability ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 2
             --out ${CMAKE_CURRENT_BINARY_DIR}/stability_last_step --expect diag.dt.last=5e-3,1

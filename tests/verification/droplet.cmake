@@ -14,7 +14,7 @@ set_tests_properties(verification_static_droplet PROPERTIES TIMEOUT 300)
 # The capillary dynamics: an elliptic drop (scenes/oscillating_drop.opts, R = 0.2, sigma = 1, 10 % deformation)
 # with the light outside fluid of Basilisk's src/test/oscillation.c (density ratio 1000), VOF-LES 64 x 64 (16 cells
 # a diameter), 2 ranks: the period of its n = 2 mode within 3 % of Lamb's (Hydrodynamics 1932, art. 275, 2D:
-# omega^2 = n (n^2 - 1) sigma / ((rho_in + rho_out) R^3), the formula of oscillation.c). Measured 2026-12-13:
+# omega^2 = n (n^2 - 1) sigma / ((rho_in + rho_out) R^3), the formula of oscillation.c). Measured:
 # +1.37 % (+1.13 % at 128 x 128), ~5 s. With equal densities the reference no longer holds at this La: the interface's
 # viscous vorticity layer lengthens the period by ~0.85 sqrt(nu / (omega R^2)) (bench/README.md).
 dcflow_test(verification_oscillating_drop_les "verification;mpi2" ${DCFLOW_PYTHON}
@@ -25,7 +25,7 @@ dcflow_test(verification_oscillating_drop_les "verification;mpi2" ${DCFLOW_PYTHO
 # The molecular viscosity's scale: the same drop's viscous decay, nu = 1e-2 in both fluids (nu / (omega R^2) = 0.009,
 # La = 4 000), VOF-LES 64 x 64, 2 ranks, to t = 1 s (8 half-swings): the amplitude's decay rate within 15 % of
 # 2 n (n - 1) nu / R^2 = 4 nu / R^2 = 1.0 1/s, the 2D form of Lamb's free-drop damping (Hydrodynamics 1932, art.
-# 355's dissipation method; the derivation in check_oscillating_drop.py). Measured 2026-12-23: 0.971 (-2.9 %); at
+# 355's dissipation method; the derivation in check_oscillating_drop.py). Measured: 0.971 (-2.9 %); at
 # 128 x 128 0.914 (-8.6 %, of the order of the first correction sqrt(nu / (omega R^2)) = 9.5 %); with the cell
 # viscosity doubled (les_method.cpp, mu = 2 (f mu_d + (1 - f) mu_a)) 1.779 (+77.9 %). ~8 s.
 dcflow_test(verification_oscillating_drop_damping_les "verification;mpi2" ${DCFLOW_PYTHON}

@@ -4,7 +4,7 @@ set(FLOW_DIR ${CMAKE_CURRENT_SOURCE_DIR}/verification)
 # Taylor-Green vortex (Taylor & Green 1937; petsc_options/scenes/taylor_green.opts): N = 16, 32, 64, 128 on 2 ranks
 # with one fixed dt = 5e-4 s (BDF2 time error ~4e-9, below the spatial error ~6e-5 at N = 128; see the script).
 # Observed order of the L2 velocity error >= 1.8 between successive grids; kinetic-energy decay rate within 2 % of
-# the exact 4 pi^2 nu on the finest grid. ~20 s on an idle 2-core machine. Measured 2026-12-13: orders 2.197, 2.118,
+# the exact 4 pi^2 nu on the finest grid. ~20 s on an idle 2-core machine. Measured: orders 2.197, 2.118,
 # 2.063; the decay rate 0.394782 against 0.394784 1/s (5.2e-6).
 dcflow_test(verification_taylor_green "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_DIR}/check_taylor_green.py
             ${DCFLOW} "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/taylor_green -n 2 --grids 16,32,64,128
@@ -54,9 +54,9 @@ dcflow_test(verification_rest_salt "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_D
 dcflow_test(verification_rest_air "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_DIR}/check_rest.py
             ${DCFLOW} "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/rest_air -n 2 -- ${REST}
             -dense_rho 1000 -dense_nu 1e-6 -ambient_rho 1.2 -ambient_nu 1.5e-5 -t_end 4 -les_dt_gravity startup)
-# The water/air rest over 30 s at the long steps, where a growing disturbance shows. Until 2026-12-13 the shear
-# stress took the arithmetic mean of the four cells' viscosities at a cell corner (-les_viscosity_mean
-# arithmetic): the first row of air above the interface then feels mu_w / 2, 28 times its own, and a
+# The water/air rest over 30 s at the long steps, where a growing disturbance shows. With the shear
+# stress taking the arithmetic mean of the four cells' viscosities at a cell corner (-les_viscosity_mean
+# arithmetic), the first row of air above the interface feels mu_w / 2, 28 times its own, and a
 # disturbance in that row (wavelength ~8 cells) grew from round-off, e-folding in 1.4 s on 5 mm cells and 0.7 s
 # on 2.5 mm, whatever the convection scheme, the time scheme or the step (2e-4 .. 1e-2 s); with no water
 # viscosity it did not grow. With the harmonic mean (src/les/momentum.hpp CornerViscosity) it does not grow:

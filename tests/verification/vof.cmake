@@ -1,6 +1,6 @@
 # VOF advection verification against published numbers (tests/verification/test_vof_advection.cpp):
 # Basilisk's time-reversed vortex (reversed.c) at N = 32, 64, 128 and Zalesak's slotted disk at N = 128, on 2
-# ranks; one case on 1 rank; and the 1- and 2-rank results compared digit for digit. Measured 2026-12-13 (Youngs):
+# ranks; one case on 1 rank; and the 1- and 2-rank results compared digit for digit. Measured (Youngs):
 # L1 0.0655 / 0.01005 / 0.00112 at N = 32 / 64 / 128 against Basilisk's 0.0551 / 0.01088 / 0.00160 (ratios 1.19,
 # 0.92, 0.70); the volume kept to 1e-14 relative on every step, f in [0, 1] exactly; the 1- and 2-rank
 # fingerprints identical.
@@ -22,7 +22,7 @@ foreach(n 32 64 128)
 endforeach()
 dcflow_test(verification_vof_zalesak "verification;mpi2" ${MPIRUN} -n 2 ${VOF_TEST} -case zalesak -n 128)
 # Zalesak's disk converges: the shape error falls at least at first order from N = 64 to 128 (measured E 0.0558 ->
-# 0.0194, order 1.52, 2026-12-13; Youngs' normals
+# 0.0194, order 1.52; Youngs' normals
 # are first-order accurate, Pilliod & Puckett 2004, J. Comput. Phys. 199:465; corners keep it there).
 set(ZAL "${MPIRUN_STR} -n 2 ${VOF_TEST} -case zalesak -n")
 set(ZAL_E "| grep fingerprint | cut -d' ' -f6")
