@@ -4,7 +4,6 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <unistd.h>
 
 namespace dcflow {
@@ -61,15 +60,30 @@ PetscErrorCode CatchFirst(MPI_Comm, int, const char *, const char *, PetscErrorC
   return n;
 }
 
-// A duplicate of comm for the agreement after a caught error, made once per communicator (collectively, the
-// first time every rank gets here).
-MPI_Comm Private(MPI_Comm comm) {
-  static std::map<MPI_Comm, MPI_Comm> dups;
-  auto it = dups.find(comm);
-  if (it != dups.end()) return it->second;
+// A duplicate of comm for the agreement after a caught error: one of PETSC_COMM_WORLD for every communicator
+// congruent with it, made once (collectively, the first time every rank gets here), and one of
+// PETSC_COMM_SELF for one rank; any other communicator gets its own for the call (*fresh: the caller frees
+// it). Not cached by handle: PETSc frees an inner communicator with its last object, and a new one may get
+// the freed handle on some ranks only, so that a cache by handle has the ranks disagree on whether to
+// duplicate (a deadlock).
+MPI_Comm Private(MPI_Comm comm, bool *fresh) {
+  static MPI_Comm world = MPI_COMM_NULL, self = MPI_COMM_NULL;
+  int cmp, size;
+  *fresh = false;
+  MPI_Comm_compare(comm, PETSC_COMM_WORLD, &cmp);
+  if (cmp == MPI_IDENT || cmp == MPI_CONGRUENT) {
+    if (world == MPI_COMM_NULL) MPI_Comm_dup(PETSC_COMM_WORLD, &world);
+    return world;
+  }
+  MPI_Comm_size(comm, &size);
+  if (size == 1) {
+    if (self == MPI_COMM_NULL) MPI_Comm_dup(PETSC_COMM_SELF, &self);
+    return self;
+  }
   MPI_Comm d;
   MPI_Comm_dup(comm, &d);
-  return dups[comm] = d;
+  *fresh = true;
+  return d;
 }
 
 bool g_solve_error_input = false;
@@ -78,7 +92,8 @@ bool g_solve_error_input = false;
 
 PetscErrorCode CallCatching(MPI_Comm comm, const char *context, const std::function<PetscErrorCode()> &call,
                             PetscErrorCode *code, std::string *message, double patience) {
-  MPI_Comm priv = Private(comm);
+  bool fresh;
+  MPI_Comm priv = Private(comm, &fresh);
   PetscMPIInt rank, size, root;
   Caught caught;
   PetscFunctionBeginUser;
@@ -114,13 +129,15 @@ PetscErrorCode CallCatching(MPI_Comm comm, const char *context, const std::funct
   } else
     PetscCallMPI(MPI_Wait(&req, MPI_STATUS_IGNORE));
   *code = 0, message->clear();
-  if (root == size) PetscFunctionReturn(PETSC_SUCCESS);
-  char msg[1024] = "";
-  PetscMPIInt c = caught.code;
-  if (rank == root) PetscCall(PetscStrncpy(msg, folded.c_str(), sizeof msg));
-  PetscCallMPI(MPI_Bcast(msg, sizeof msg, MPI_CHAR, root, priv));
-  PetscCallMPI(MPI_Bcast(&c, 1, MPI_INT, root, priv));
-  *code = c, *message = msg;
+  if (root < size) {
+    char msg[1024] = "";
+    PetscMPIInt c = caught.code;
+    if (rank == root) PetscCall(PetscStrncpy(msg, folded.c_str(), sizeof msg));
+    PetscCallMPI(MPI_Bcast(msg, sizeof msg, MPI_CHAR, root, priv));
+    PetscCallMPI(MPI_Bcast(&c, 1, MPI_INT, root, priv));
+    *code = c, *message = msg;
+  }
+  if (fresh) PetscCallMPI(MPI_Comm_free(&priv));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
