@@ -27,7 +27,7 @@ function(dcflow_test name labels)
 endfunction()
 
 # --- unit ---------------------------------------------------------------------------------------------------
-foreach(t plic scene hdf5 json sgs sgs_germano sph_kernel sph_halo sph_wall_function finite les_grid)
+foreach(t plic scene hdf5 json sgs sgs_germano sph_kernel sph_halo sph_wall_function finite les_grid les_projection)
   add_executable(test_${t} unit/test_${t}.cpp)
   target_link_libraries(test_${t} PRIVATE dcflow_core)
   target_include_directories(test_${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -52,6 +52,7 @@ foreach(n 1 2)
   endif()
   dcflow_test(unit_scene_n${n} "${l}" ${MPIRUN} -n ${n} $<TARGET_FILE:test_scene>)
   dcflow_test(unit_les_grid_n${n} "${l}" ${MPIRUN} -n ${n} $<TARGET_FILE:test_les_grid>)
+  dcflow_test(unit_les_projection_n${n} "${l}" ${MPIRUN} -n ${n} $<TARGET_FILE:test_les_projection>)
   # One folder per rank count: the two variants run side by side (a shared one raced on the atomic rename).
   dcflow_test(unit_hdf5_n${n} "${l}" ${MPIRUN} -n ${n} $<TARGET_FILE:test_hdf5> -out hdf5_roundtrip_n${n})
   set_tests_properties(unit_hdf5_n${n} PROPERTIES FIXTURES_SETUP hdf5_n${n})

@@ -47,10 +47,18 @@ PetscErrorCode Projection::SetUp(const LesGrid &g, Vec RHOl) {
   // Set the solver up once on the initial operator, so that options read only at set-up (sub-solvers,
   // -pc_hypre_*) are read now, before the driver checks for unused options. (Not on the identity: GAMG would
   // build its aggregates from a graph without edges.)
-  PetscCall(Assemble(g, RHOl));
+  PetscCall(g.dim == 3 ? Assemble3(g, RHOl) : Assemble(g, RHOl));
   PetscCall(KSPSetOperators(ksp_, A_, A_));
-  bool grid;
-  PetscCall(PpeMultigridSetUp(ksp_, g.dap, &grid));
+  bool grid = false;
+  if (g.dim == 3) {
+    PC pc;
+    PetscBool mg;
+    PetscCall(KSPGetPC(ksp_, &pc));
+    PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCMG, &mg));
+    DcCheckInput(!mg, "option -ppe_pc_type mg: the geometric multigrid of the VOF-LES is 2D so far (in 3D: "
+                      "-ppe_pc_type hypre or gamg)");
+  } else
+    PetscCall(PpeMultigridSetUp(ksp_, g.dap, &grid));
   PetscCall(SolverSetUp(ksp_, grid));
   if (closed) {
     PetscCall(MatNullSpaceCreate(PETSC_COMM_WORLD, PETSC_TRUE, 0, NULL, &ns_));
@@ -106,22 +114,30 @@ PetscErrorCode Projection::Assemble(const LesGrid &g, Vec RHOl) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode Projection::Project(const LesGrid &g, Vec RHOl, PetscReal coef, Vec Us, Vec Vs, Vec Usl,
-                                   Vec Vsl, Vec P, Vec Pl, PetscInt *its, bool *ok, std::string *what) {
+PetscErrorCode Projection::Project(const LesGrid &g, Vec RHOl, PetscReal coef, Vec Us, Vec Vs, Vec Ws,
+                                   Vec Usl, Vec Vsl, Vec Wsl, Vec P, Vec Pl, PetscInt *its, bool *ok,
+                                   std::string *what) {
   PetscScalar **u, **v, **b, **p, **rho, **us, **vs;
   KSPConvergedReason reason;
   PetscFunctionBeginUser;
-  PetscCall(Assemble(g, RHOl));
-  PetscCall(g.FillVelocityGhosts(Us, Vs, Usl, Vsl));
-  PetscCall(DMDAVecGetArrayRead(g.da, Usl, &u));
-  PetscCall(DMDAVecGetArrayRead(g.da, Vsl, &v));
-  PetscCall(DMDAVecGetArray(g.dap, b_, &b));
-  for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
-    for (PetscInt i = g.xs; i < g.xs + g.xm; ++i)
-      b[j][i] = -coef * ((u[j][i + 1] - u[j][i]) / g.dx + (v[j + 1][i] - v[j][i]) / g.dy);
-  PetscCall(DMDAVecRestoreArray(g.dap, b_, &b));
-  PetscCall(DMDAVecRestoreArrayRead(g.da, Vsl, &v));
-  PetscCall(DMDAVecRestoreArrayRead(g.da, Usl, &u));
+  const bool three = g.dim == 3;
+  if (three) {
+    PetscCall(Assemble3(g, RHOl));
+    PetscCall(g.FillVelocityGhosts3(Us, Vs, Ws, Usl, Vsl, Wsl));
+    PetscCall(Rhs3(g, coef, Usl, Vsl, Wsl));
+  } else {
+    PetscCall(Assemble(g, RHOl));
+    PetscCall(g.FillVelocityGhosts(Us, Vs, Usl, Vsl));
+    PetscCall(DMDAVecGetArrayRead(g.da, Usl, &u));
+    PetscCall(DMDAVecGetArrayRead(g.da, Vsl, &v));
+    PetscCall(DMDAVecGetArray(g.dap, b_, &b));
+    for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
+      for (PetscInt i = g.xs; i < g.xs + g.xm; ++i)
+        b[j][i] = -coef * ((u[j][i + 1] - u[j][i]) / g.dx + (v[j + 1][i] - v[j][i]) / g.dy);
+    PetscCall(DMDAVecRestoreArray(g.dap, b_, &b));
+    PetscCall(DMDAVecRestoreArrayRead(g.da, Vsl, &v));
+    PetscCall(DMDAVecRestoreArrayRead(g.da, Usl, &u));
+  }
   if (ns_) PetscCall(MatNullSpaceRemove(ns_, b_));
   PetscCall(SolveCheckFinite("pressure solve (ppe_)", A_, b_, P, x_, what));
   if (!what->empty()) {
@@ -165,6 +181,11 @@ PetscErrorCode Projection::Project(const LesGrid &g, Vec RHOl, PetscReal coef, V
   }
   PetscCall(VecCopy(x_, P));
   PetscCall(g.FillScalarGhosts(P, Pl));
+  if (three) {
+    PetscCall(Correct3(g, RHOl, coef, Us, Vs, Ws, Pl));
+    *ok = true;
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
 
   // Correct the interior faces (on a periodic side, the low boundary face too: it is interior).
   PetscCall(DMDAVecGetArrayRead(g.da, Pl, &p));
@@ -184,6 +205,87 @@ PetscErrorCode Projection::Project(const LesGrid &g, Vec RHOl, PetscReal coef, V
   PetscCall(DMDAVecRestoreArrayRead(g.da, RHOl, &rho));
   PetscCall(DMDAVecRestoreArrayRead(g.da, Pl, &p));
   *ok = true;
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// 3D: the 2D code's stencils with the z neighbours added (the same face densities, Neumann walls, wrapped
+// periodic sides).
+PetscErrorCode Projection::Assemble3(const LesGrid &g, Vec RHOl) {
+  PetscScalar ***rho;
+  PetscFunctionBeginUser;
+  PetscCall(PetscLogEventBegin(ev_asm_, 0, 0, 0, 0));
+  PetscCall(MatZeroEntries(A_));
+  PetscCall(DMDAVecGetArrayRead(g.da, RHOl, &rho));
+  const double a[3] = {1 / (g.dx * g.dx), 1 / (g.dy * g.dy), 1 / (g.dz * g.dz)};
+  const PetscInt n[3] = {g.nx, g.ny, g.nz};
+  for (PetscInt k = g.zs; k < g.zs + g.zm; ++k)
+    for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
+      for (PetscInt i = g.xs; i < g.xs + g.xm; ++i) {
+        MatStencil row = {k, j, i, 0}, col[7];
+        PetscScalar val[7];
+        PetscInt m = 0;
+        double diag = 0;
+        for (int d = 0; d < 3; ++d)
+          for (int sgn : {-1, 1}) {
+            PetscInt t[3] = {i, j, k};
+            t[d] += sgn;
+            if (!g.periodic[d] && (t[d] < 0 || t[d] >= n[d])) continue; // a wall: zero normal gradient
+            const double w = a[d] * 2 / (rho[k][j][i] + rho[t[2]][t[1]][t[0]]);
+            col[m] = {t[2], t[1], t[0], 0}, val[m++] = -w, diag += w;
+          }
+        col[m] = row, val[m++] = diag;
+        PetscCall(MatSetValuesStencil(A_, 1, &row, m, col, val, INSERT_VALUES));
+      }
+  PetscCall(DMDAVecRestoreArrayRead(g.da, RHOl, &rho));
+  PetscCall(MatAssemblyBegin(A_, MAT_FINAL_ASSEMBLY));
+  PetscCall(MatAssemblyEnd(A_, MAT_FINAL_ASSEMBLY));
+  PetscCall(PetscLogEventEnd(ev_asm_, 0, 0, 0, 0));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode Projection::Rhs3(const LesGrid &g, PetscReal coef, Vec Usl, Vec Vsl, Vec Wsl) {
+  const PetscScalar ***u, ***v, ***w;
+  PetscScalar ***b;
+  PetscFunctionBeginUser;
+  PetscCall(DMDAVecGetArrayRead(g.da, Usl, &u));
+  PetscCall(DMDAVecGetArrayRead(g.da, Vsl, &v));
+  PetscCall(DMDAVecGetArrayRead(g.da, Wsl, &w));
+  PetscCall(DMDAVecGetArray(g.dap, b_, &b));
+  for (PetscInt k = g.zs; k < g.zs + g.zm; ++k)
+    for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
+      for (PetscInt i = g.xs; i < g.xs + g.xm; ++i)
+        b[k][j][i] = -coef * ((u[k][j][i + 1] - u[k][j][i]) / g.dx + (v[k][j + 1][i] - v[k][j][i]) / g.dy +
+                              (w[k + 1][j][i] - w[k][j][i]) / g.dz);
+  PetscCall(DMDAVecRestoreArray(g.dap, b_, &b));
+  PetscCall(DMDAVecRestoreArrayRead(g.da, Wsl, &w));
+  PetscCall(DMDAVecRestoreArrayRead(g.da, Vsl, &v));
+  PetscCall(DMDAVecRestoreArrayRead(g.da, Usl, &u));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode Projection::Correct3(const LesGrid &g, Vec RHOl, PetscReal coef, Vec Us, Vec Vs, Vec Ws,
+                                    Vec Pl) {
+  const PetscScalar ***p, ***rho;
+  PetscScalar ***c[3];
+  Vec X[3] = {Us, Vs, Ws};
+  PetscFunctionBeginUser;
+  PetscCall(DMDAVecGetArrayRead(g.da, Pl, &p));
+  PetscCall(DMDAVecGetArrayRead(g.da, RHOl, &rho));
+  for (int d = 0; d < 3; ++d) PetscCall(DMDAVecGetArray(g.da, X[d], &c[d]));
+  const double kk = 1 / coef, h[3] = {g.dx, g.dy, g.dz};
+  for (PetscInt k = g.zs; k < g.zs + g.zm; ++k)
+    for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
+      for (PetscInt i = g.xs; i < g.xs + g.xm; ++i) {
+        const PetscInt at[3] = {i, j, k};
+        for (int d = 0; d < 3; ++d) {
+          if (at[d] == 0 && !g.periodic[d]) continue; // the wall face keeps its zero normal velocity
+          const PetscInt i1 = i - (d == 0), j1 = j - (d == 1), k1 = k - (d == 2);
+          c[d][k][j][i] -= kk * 2 / (rho[k][j][i] + rho[k1][j1][i1]) * (p[k][j][i] - p[k1][j1][i1]) / h[d];
+        }
+      }
+  for (int d = 0; d < 3; ++d) PetscCall(DMDAVecRestoreArray(g.da, X[d], &c[d]));
+  PetscCall(DMDAVecRestoreArrayRead(g.da, RHOl, &rho));
+  PetscCall(DMDAVecRestoreArrayRead(g.da, Pl, &p));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

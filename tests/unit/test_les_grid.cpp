@@ -1,8 +1,8 @@
 // The VOF-LES grid in 3D (src/les/grid.cpp): the boundary ghosts of the three face velocities and of a cell
 // scalar on the six sides, against the rules written out independently here, on any rank count.
-//   wall / slip, normal component: 0 on the boundary face, the ghosts the interior mirrored with the sign changed;
-//   no-slip tangential: mirrored with the sign changed; slip tangential: mirrored; periodic: the other side's;
-//   scalar: zero gradient (mirrored), periodic: the other side's.
+//   wall / slip, normal component: 0 on the boundary face, the ghosts the interior mirrored with the sign
+//   changed; no-slip tangential: mirrored with the sign changed; slip tangential: mirrored; periodic: the
+//   other side's; scalar: zero gradient (mirrored), periodic: the other side's.
 // Only the ghosts that lie outside the domain in one direction are checked (edges and corners are the later
 // direction's overwrite of the earlier, an order the rules above do not fix).
 #include "common/scene.hpp"
@@ -28,9 +28,9 @@ static PetscErrorCode Case(const std::string &bcs) {
   Scene s;
   LesGrid g;
   PetscFunctionBeginUser;
-  PetscCall(Parse("-domain_lx 1 -domain_ly 0.75 -domain_lz 0.5 -effects viscosity -ambient_rho 1000 -t_end 1 " +
-                      bcs,
-                  &s));
+  PetscCall(Parse(
+      "-domain_lx 1 -domain_ly 0.75 -domain_lz 0.5 -effects viscosity -ambient_rho 1000 -t_end 1 " + bcs,
+      &s));
   PetscCall(g.Create(s, 8, 6, 4));
   CHECK(g.dim == 3 && g.nz == 4);
   CHECK_NEAR(g.dz, 0.125, 1e-15);
@@ -114,7 +114,8 @@ static PetscErrorCode Case(const std::string &bcs) {
 
 int main(int argc, char **argv) {
   PetscCall(PetscInitialize(&argc, &argv, NULL, NULL));
-  PetscCall(Case("-bc_left wall -bc_right wall -bc_bottom slip -bc_top slip -bc_front periodic -bc_back periodic"));
+  PetscCall(
+      Case("-bc_left wall -bc_right wall -bc_bottom slip -bc_top slip -bc_front periodic -bc_back periodic"));
   PetscCall(Case("-bc_left periodic -bc_right periodic -bc_bottom periodic -bc_top periodic -bc_front wall "
                  "-bc_back slip"));
   PetscCall(Case("-bc_left slip -bc_right wall -bc_bottom wall -bc_top slip -bc_front slip -bc_back wall"));
