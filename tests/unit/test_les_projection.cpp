@@ -1,7 +1,7 @@
 // The VOF-LES pressure projection on a 3D grid (src/les/projection.cpp, Assemble3 / Rhs3 / Correct3): a
 // face-velocity field with divergence is projected to one without, with a density that jumps by 1.5 across a
-// plane (the variable-coefficient operator, face densities by the arithmetic mean), on walls, slip and periodic
-// sides, on any rank count.
+// plane (the variable-coefficient operator, face densities by the arithmetic mean), on walls, slip and
+// periodic sides, on any rank count.
 //   * the projected field's largest cell divergence is below 1e-6 of the unprojected one's (the ppe_ solve
 //     stops at rtol 1e-8 on the true residual);
 //   * projecting again changes the field by less than 1e-6 of its largest face velocity (a projection);
@@ -35,8 +35,9 @@ static PetscErrorCode MaxDiv(const LesGrid &g, Vec U[3], Vec L[3], double *out) 
   for (PetscInt k = g.zs; k < g.zs + g.zm; ++k)
     for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
       for (PetscInt i = g.xs; i < g.xs + g.xm; ++i)
-        m = std::max(m, std::fabs((u[k][j][i + 1] - u[k][j][i]) / g.dx + (v[k][j + 1][i] - v[k][j][i]) / g.dy +
-                                  (w[k + 1][j][i] - w[k][j][i]) / g.dz));
+        m = std::max(m,
+                     std::fabs((u[k][j][i + 1] - u[k][j][i]) / g.dx + (v[k][j + 1][i] - v[k][j][i]) / g.dy +
+                               (w[k + 1][j][i] - w[k][j][i]) / g.dz));
   PetscCall(DMDAVecRestoreArrayRead(g.da, L[2], &w));
   PetscCall(DMDAVecRestoreArrayRead(g.da, L[1], &v));
   PetscCall(DMDAVecRestoreArrayRead(g.da, L[0], &u));
@@ -49,9 +50,9 @@ static PetscErrorCode Case(const std::string &bcs) {
   LesGrid g;
   Projection pr;
   PetscFunctionBeginUser;
-  PetscCall(Parse("-domain_lx 1 -domain_ly 0.75 -domain_lz 0.5 -effects viscosity -ambient_rho 1000 -t_end 1 " +
-                      bcs,
-                  &s));
+  PetscCall(Parse(
+      "-domain_lx 1 -domain_ly 0.75 -domain_lz 0.5 -effects viscosity -ambient_rho 1000 -t_end 1 " + bcs,
+      &s));
   PetscCall(g.Create(s, 16, 12, 8));
   Vec U[3], L[3], R, RHOl, P, Pl, X[3];
   for (int q = 0; q < 3; ++q) {
@@ -92,7 +93,8 @@ static PetscErrorCode Case(const std::string &bcs) {
   CHECK(ok);
   PetscCall(MaxDiv(g, U, L, &d1));
   char m[256];
-  std::snprintf(m, sizeof m, "max |div| %.3e after, %.3e before, %d iterations (%s)", d1, d0, (int)its, bcs.c_str());
+  std::snprintf(m, sizeof m, "max |div| %.3e after, %.3e before, %d iterations (%s)", d1, d0, (int)its,
+                bcs.c_str());
   dctest::Report(d0 > 0 && d1 <= 1e-6 * d0, m, __FILE__, __LINE__);
   for (int q = 0; q < 3; ++q) PetscCall(VecCopy(U[q], X[q]));
   PetscCall(pr.Project(g, RHOl, 1.0, U[0], U[1], U[2], L[0], L[1], L[2], P, Pl, &its, &ok, &what));
@@ -105,7 +107,8 @@ static PetscErrorCode Case(const std::string &bcs) {
     PetscCall(VecNorm(X[q], NORM_INFINITY, &a));
     change = std::max(change, a), umax = std::max(umax, b);
   }
-  std::snprintf(m, sizeof m, "a second projection changes the field by %.3e of %.3e (%s)", change, umax, bcs.c_str());
+  std::snprintf(m, sizeof m, "a second projection changes the field by %.3e of %.3e (%s)", change, umax,
+                bcs.c_str());
   dctest::Report(change <= 1e-6 * umax, m, __FILE__, __LINE__);
   // The wall faces: still u_n = 0 (the correction leaves them).
   for (int q = 0; q < 3; ++q) {
@@ -134,10 +137,13 @@ static PetscErrorCode Case(const std::string &bcs) {
 
 int main(int argc, char **argv) {
   PetscCall(PetscInitialize(&argc, &argv, NULL, NULL));
-  PetscCall(Case("-bc_left wall -bc_right wall -bc_bottom slip -bc_top slip -bc_front periodic -bc_back periodic"));
-  PetscCall(Case("-bc_left periodic -bc_right periodic -bc_bottom wall -bc_top wall -bc_front wall -bc_back slip"));
-  PetscCall(Case("-bc_left periodic -bc_right periodic -bc_bottom periodic -bc_top periodic -bc_front periodic "
-                 "-bc_back periodic"));
+  PetscCall(
+      Case("-bc_left wall -bc_right wall -bc_bottom slip -bc_top slip -bc_front periodic -bc_back periodic"));
+  PetscCall(
+      Case("-bc_left periodic -bc_right periodic -bc_bottom wall -bc_top wall -bc_front wall -bc_back slip"));
+  PetscCall(
+      Case("-bc_left periodic -bc_right periodic -bc_bottom periodic -bc_top periodic -bc_front periodic "
+           "-bc_back periodic"));
   const int code = dctest::Finish();
   PetscCall(PetscFinalize());
   return code;
