@@ -173,9 +173,8 @@ private:
   std::string dt_by_ = "-";
   bool warned_dt_ = false;
   Diagnostics diag_;
-  // A row or snapshot between two steps: its time, the weight theta of the second step's state, the first
-  // step's time and diagnostics (set for Write by At(); otherwise Write makes one of the current state).
-  bool between_ = false;
+  // The row or snapshot Write is making: its time and the weight theta of the second step's state (1: the
+  // current state); the first step's time and diagnostics; the times of the last row and snapshot.
   double out_t_ = 0, out_theta_ = 1, t_prev_ = 0, snap_t_ = -1, row_t_ = -1;
   Diagnostics diag_prev_;
   std::vector<std::pair<double, double>> history_, nose_; // (t, front_x), (t, nose_x) every step
@@ -199,7 +198,8 @@ private:
   PetscErrorCode Summary(int status, const std::string &message, bool *ok = nullptr);
   // The outputs of a run, each written under Write's guard.
   enum class Out { Row, Snapshot, Checkpoint, Collapsed };
-  PetscErrorCode Write(Out what, bool *ok);
+  // A row or snapshot at time `when` (< 0: now) with the second step's weight theta (Row, Snapshot).
+  PetscErrorCode Write(Out what, bool *ok, double when = -1, double theta = 1);
   std::string io_error_;          // an output that failed: what and why
   bool in_place_ = false;         // a -restart of this folder's own checkpoint.h5
   double file_bytes_[2] = {0, 0}; // the size of the last snapshot and checkpoint written (rank 0)
@@ -568,11 +568,10 @@ PetscErrorCode Run::Stop(int code, const std::string &msg_in, int *exit_code) {
 // An output under a guard: an I/O failure (disk full, a folder made unwritable) is no PETSc error to abort
 // the ranks on but the run's end with EXIT_IO (*ok = false, io_error_ says what), its temporary files removed
 // so that the previous checkpoint and snapshots stay whole.
-PetscErrorCode Run::Write(Out what, bool *ok) {
+PetscErrorCode Run::Write(Out what, bool *ok, double when, double theta) {
   char snap[32];
   PetscFunctionBeginUser;
-  if (!between_) out_t_ = t_, out_theta_ = 1; // a row or snapshot of the current state
-  between_ = false;
+  out_t_ = when < 0 ? (double)t_ : when, out_theta_ = theta;
   PetscCall(PetscSNPrintf(snap, sizeof snap, "snap_%05d.h5", (int)snap_index_));
   const std::string file = what == Out::Row         ? "diagnostics.csv"
                            : what == Out::Snapshot  ? snap
@@ -924,13 +923,10 @@ PetscErrorCode Run::Main(int *exit_code) {
     // interpolated to it (a time it reached within eps, or t_end, the state itself). Landing the step on
     // them instead would change the adaptive step's history, which the ISPH's results follow (the seiche's
     // period by 2.6 % with the steps shortened by at most 1 / 25 of an interval).
-    auto at = [&](double when) {
-      between_ = true;
+    auto write_at = [&](Out what, double when) {
       const double th = (when - t_prev_) / (t_ - t_prev_);
-      if (when >= t_ - eps || !(th < 1))
-        out_t_ = t_, out_theta_ = 1;
-      else
-        out_t_ = when, out_theta_ = std::max(0.0, th);
+      const bool now = when >= t_ - eps || !(th < 1);
+      return Write(what, &ok, now ? (double)t_ : when, now ? 1.0 : std::max(0.0, th));
     };
     // The default rows (no -diagnostics_every) are the steps' own states, at most 2000 of them.
     if (!opt_.diagnostics_set && t_ >= next_diag_ - eps) {
@@ -939,25 +935,18 @@ PetscErrorCode Run::Main(int *exit_code) {
     }
     // A step that passes one time writes it; one that passes several (an interval shorter than the step, e.g.
     // -diagnostics_every 1e-9 for every step) writes one, its own state, and goes on from its end.
-    auto due = [&](double *next, double every) {
+    auto due = [&](double *next, double every, double *when) {
       if (*next > t_ + eps) return false;
-      if (after(*next, every) <= t_ + eps)
-        at(t_), *next = after(t_, every);
-      else
-        at(*next), *next = after(*next, every);
+      *when = after(*next, every) <= t_ + eps ? (double)t_ : *next;
+      *next = after(*when, every);
       return true;
     };
-    if (ok && opt_.diagnostics_set && due(&next_diag_, opt_.diagnostics_every))
-      PetscCall(Write(Out::Row, &ok));
-    if (ok && last && row_t_ != t_) {
-      at(t_);
-      PetscCall(Write(Out::Row, &ok));
-    }
-    if (ok && due(&next_out_, opt_.output_every)) PetscCall(Write(Out::Snapshot, &ok));
-    if (ok && last && snap_t_ != t_) {
-      at(t_);
-      PetscCall(Write(Out::Snapshot, &ok));
-    }
+    double when;
+    if (ok && opt_.diagnostics_set && due(&next_diag_, opt_.diagnostics_every, &when))
+      PetscCall(write_at(Out::Row, when));
+    if (ok && last && row_t_ != t_) PetscCall(Write(Out::Row, &ok));
+    if (ok && due(&next_out_, opt_.output_every, &when)) PetscCall(write_at(Out::Snapshot, when));
+    if (ok && last && snap_t_ != t_) PetscCall(Write(Out::Snapshot, &ok));
     if (keep) PetscCall(method_->KeepState(false));
     if (ok && (t_ >= next_ckpt_ - eps || last)) {
       PetscCall(Write(Out::Checkpoint, &ok));

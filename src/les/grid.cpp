@@ -2,6 +2,14 @@
 
 namespace dcflow {
 
+namespace {
+// A direction's DMDA boundary type: periodic, or the closed kind given (ghosted for the fields, none for the
+// pressure's lean matrix).
+DMBoundaryType Boundary(bool periodic, DMBoundaryType closed) {
+  return periodic ? DM_BOUNDARY_PERIODIC : closed;
+}
+} // namespace
+
 PetscErrorCode LesGrid::Create(const Scene &s, PetscInt nx_, PetscInt ny_, PetscInt nz_) {
   const PetscInt *lx_own, *ly_own;
   PetscInt px, py;
@@ -13,18 +21,17 @@ PetscErrorCode LesGrid::Create(const Scene &s, PetscInt nx_, PetscInt ny_, Petsc
     PetscCall(Create3(s, nz_));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
-  const DMBoundaryType bx = periodic[0] ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_GHOSTED,
-                       by = periodic[1] ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_GHOSTED;
-  PetscCall(DMDACreate2d(PETSC_COMM_WORLD, bx, by, DMDA_STENCIL_BOX, nx, ny, PETSC_DECIDE, PETSC_DECIDE, 1,
-                         sw, NULL, NULL, &da));
+  PetscCall(DMDACreate2d(PETSC_COMM_WORLD, Boundary(periodic[0], DM_BOUNDARY_GHOSTED),
+                         Boundary(periodic[1], DM_BOUNDARY_GHOSTED), DMDA_STENCIL_BOX, nx, ny, PETSC_DECIDE,
+                         PETSC_DECIDE, 1, sw, NULL, NULL, &da));
   PetscCall(DMSetUp(da));
   PetscCall(DMDASetUniformCoordinates(da, 0.5 * dx, lx - 0.5 * dx, 0.5 * dy, ly - 0.5 * dy, 0, 0));
   PetscCall(DMDAGetCorners(da, &xs, &ys, NULL, &xm, &ym, NULL));
   PetscCall(DMDAGetInfo(da, NULL, NULL, NULL, NULL, &px, &py, NULL, NULL, NULL, NULL, NULL, NULL, NULL));
   PetscCall(DMDAGetOwnershipRanges(da, &lx_own, &ly_own, NULL));
-  PetscCall(DMDACreate2d(PETSC_COMM_WORLD, periodic[0] ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_NONE,
-                         periodic[1] ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_NONE, DMDA_STENCIL_STAR, nx, ny, px,
-                         py, 1, 1, lx_own, ly_own, &dap));
+  PetscCall(DMDACreate2d(PETSC_COMM_WORLD, Boundary(periodic[0], DM_BOUNDARY_NONE),
+                         Boundary(periodic[1], DM_BOUNDARY_NONE), DMDA_STENCIL_STAR, nx, ny, px, py, 1, 1,
+                         lx_own, ly_own, &dap));
   PetscCall(DMSetUp(dap));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -37,7 +44,7 @@ PetscErrorCode LesGrid::Create3(const Scene &s, PetscInt nz_) {
     PetscCheck(bc[k] != Bc::Outflow && bc[k] != Bc::Open, PETSC_COMM_WORLD, PETSC_ERR_SUP,
                "a 3D grid has wall, slip and periodic sides");
   dim = 3, nz = nz_, lz = s.lz, dz = s.lz / nz, periodic[2] = bc[Front] == Bc::Periodic;
-  auto type = [&](int d, DMBoundaryType wall) { return periodic[d] ? DM_BOUNDARY_PERIODIC : wall; };
+  auto type = [&](int d, DMBoundaryType closed) { return Boundary(periodic[d], closed); };
   PetscCall(DMDACreate3d(PETSC_COMM_WORLD, type(0, DM_BOUNDARY_GHOSTED), type(1, DM_BOUNDARY_GHOSTED),
                          type(2, DM_BOUNDARY_GHOSTED), DMDA_STENCIL_BOX, nx, ny, nz, PETSC_DECIDE,
                          PETSC_DECIDE, PETSC_DECIDE, 1, sw, NULL, NULL, NULL, &da));

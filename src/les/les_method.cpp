@@ -741,8 +741,7 @@ PetscErrorCode LesMethod::WriteSnapshot(PetscViewer h5, const std::string &name,
       PetscCall(VecAYPX(B_[k], theta, K_[k]));
       std::swap(*state[k], B_[k]);
     }
-  for (int k = 0; k < 2; ++k)
-    if (Ub_[k]) PetscCall(DMGlobalToLocal(s_.g.da, Ub_[k], INSERT_VALUES, s_.g.Ubl[k]));
+  PetscCall(RestoreOutletGhosts()); // the grid's outlet ghosts from the blended outlets
   PetscCall(WriteState(h5, name, xdmf));
   for (int k = 0; k < 6; ++k)
     if (state[k]) std::swap(*state[k], B_[k]);

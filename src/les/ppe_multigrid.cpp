@@ -92,6 +92,12 @@ PetscErrorCode PpeMultigridSetUp(KSP ksp, DM dap, bool *grid) {
   if (!mg) PetscFunctionReturn(PETSC_SUCCESS);
   *grid = true;
   PetscCall(KSPGetOptionsPrefix(ksp, &prefix));
+  PetscInt dim;
+  PetscCall(DMGetDimension(dap, &dim));
+  DcCheckInput(dim == 2,
+               "option -%spc_type mg: the geometric multigrid of the VOF-LES is 2D so far (in 3D: "
+               "-%spc_type hypre or gamg)",
+               prefix, prefix);
   PetscCall(DMDASetInterpolationType(dap, DMDA_Q0)); // cell-centred: coarsening halves the cell counts
   PetscCall(KSPSetDM(ksp, dap));
   PetscCall(KSPSetDMActive(ksp, PETSC_FALSE));

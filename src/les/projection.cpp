@@ -49,16 +49,8 @@ PetscErrorCode Projection::SetUp(const LesGrid &g, Vec RHOl) {
   // build its aggregates from a graph without edges.)
   PetscCall(g.dim == 3 ? Assemble3(g, RHOl) : Assemble(g, RHOl));
   PetscCall(KSPSetOperators(ksp_, A_, A_));
-  bool grid = false;
-  if (g.dim == 3) {
-    PC pc;
-    PetscBool mg;
-    PetscCall(KSPGetPC(ksp_, &pc));
-    PetscCall(PetscObjectTypeCompare((PetscObject)pc, PCMG, &mg));
-    DcCheckInput(!mg, "option -ppe_pc_type mg: the geometric multigrid of the VOF-LES is 2D so far (in 3D: "
-                      "-ppe_pc_type hypre or gamg)");
-  } else
-    PetscCall(PpeMultigridSetUp(ksp_, g.dap, &grid));
+  bool grid;
+  PetscCall(PpeMultigridSetUp(ksp_, g.dap, &grid));
   PetscCall(SolverSetUp(ksp_, grid));
   if (closed) {
     PetscCall(MatNullSpaceCreate(PETSC_COMM_WORLD, PETSC_TRUE, 0, NULL, &ns_));

@@ -8,15 +8,13 @@
 #include "common/scene.hpp"
 #include "les/grid.hpp"
 #include "unit/check.hpp"
+#include "unit/scene_options.hpp"
 #include <string>
 
 using namespace dcflow;
 
 static PetscErrorCode Parse(const std::string &opts, Scene *s) {
-  PetscCall(PetscOptionsClear(NULL));
-  PetscCall(PetscOptionsInsertString(NULL, opts.c_str()));
-  *s = Scene();
-  return SceneFromOptions(s);
+  return dctest::ParseScene(opts, s);
 }
 
 // A distinct value for every component and index.

@@ -11,16 +11,14 @@
 #include "les/grid.hpp"
 #include "les/projection.hpp"
 #include "unit/check.hpp"
+#include "unit/scene_options.hpp"
 #include <cmath>
 #include <string>
 
 using namespace dcflow;
 
 static PetscErrorCode Parse(const std::string &opts, Scene *s) {
-  PetscCall(PetscOptionsClear(NULL));
-  PetscCall(PetscOptionsInsertString(NULL, opts.c_str()));
-  *s = Scene();
-  return SceneFromOptions(s);
+  return dctest::ParseScene(opts, s);
 }
 
 // The largest |div u| over the owned cells (global).

@@ -3,6 +3,7 @@
 #include "common/method.hpp"
 #include "common/scene.hpp"
 #include "unit/check.hpp"
+#include "unit/scene_options.hpp"
 #include <string>
 
 using namespace dcflow;
@@ -12,10 +13,7 @@ static const char *lock =
     "-ambient_rho 998 -dense_nu 1e-6 -ambient_nu 1e-6 -dense_region 0,0,0.3,0.2 -t_end 12 -bc_top slip";
 
 static PetscErrorCode Parse(const std::string &opts, Scene *s) {
-  PetscCall(PetscOptionsClear(NULL));
-  PetscCall(PetscOptionsInsertString(NULL, opts.c_str()));
-  *s = Scene();
-  return SceneFromOptions(s);
+  return dctest::ParseScene(opts, s);
 }
 
 int main(int argc, char **argv) {
