@@ -885,7 +885,8 @@ PetscErrorCode Run::Main(int *exit_code) {
     // A snapshot time inside the step: keep the state at its start, to interpolate the snapshot from.
     const bool keep = next_out_ < t_ + dt - eps;
     if (keep) PetscCall(method_->KeepState(true));
-    t_prev_ = t_, diag_prev_ = diag_;
+    t_prev_ = t_;
+    if (opt_.diagnostics_set) diag_prev_ = diag_; // only rows between steps interpolate the diagnostics
     StepResult res;
     PetscCall(method_->Step(t_, dt, &res));
     // A step the adaptive rule judged stable that fails on the Courant bound (an impact's sudden
