@@ -241,8 +241,10 @@ def load_snapshot(path):
     except (OSError, KeyError) as exc:
         note(f"cannot read {path}: {exc}")
         return None
+    if rho.ndim == 3:  # a 3D grid (nz, ny, nx): the spanwise (z) average, what the 2D figures compare with
+        rho = rho.mean(axis=0)
     if rho.ndim != 2:
-        note(f"{path}: rho has shape {rho.shape}, expected (ny, nx)")
+        note(f"{path}: rho has shape {rho.shape}, expected (ny, nx) or (nz, ny, nx)")
         return None
     return "grid", rho
 

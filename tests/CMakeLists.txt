@@ -118,6 +118,12 @@ cli_error(region_3d_count 1 "option -dense_region: needs 6 numbers per box x0,y0
 cli_error(region_3d_outside 1 "option -dense_region: box 0,0,0.05,0.3,0.2,0.2 needs 0 <= z0 < z1 <= 0.1"
           ${LOCK} -domain_lz 0.1 -dense_region 0,0,0.05,0.3,0.2,0.2)
 cli_error(sph_3d 1 "option -domain_lz 0.1: method sph runs 2D scenes" ${LOCK} -domain_lz 0.1 -method sph)
+cli_error(les_3d_effect 1 "of method les runs 2D scenes so far \\(in 3D: viscosity\\)" ${LOCK} -domain_lz 0.1)
+cli_error(les_3d_sgs 1 "option -les_sgs smagorinsky: the sub-grid models of method les run 2D scenes so far"
+          -options_file ${OPTS}/scenes/taylor_green_3d.opts -method les -les_sgs smagorinsky)
+cli_error(les_nz_2d 1 "option -les_nz 8: needs a 3D scene \\(-domain_lz\\)" ${LOCK} -les_nz 8)
+cli_error(les_nz_zero 1 "option -les_nz: 0 must be >= 1" -options_file ${OPTS}/scenes/taylor_green_3d.opts
+          -method les -les_nz 0)
 cli_error(ellipse_count 1 "option -dense_ellipse: needs 4 numbers per ellipse cx,cy,rx,ry \\(got 3 numbers\\)"
           -options_file ${OPTS}/scenes/oscillating_drop.opts -dense_ellipse 0.8,0.8,0.2)
 cli_error(region_swapped 1 "-dense_region: box 0.3,0,0.1,0.2 needs x0 < x1" ${LOCK} -dense_region 0.3,0,0.1,0.2)
@@ -177,6 +183,10 @@ dcflow_test(restart_les_dam_n2 "mpi2;stability" ${DCTEST} restart --dcflow ${DCF
             -- -options_file ${OPTS}/scenes/dam_break.opts -les_nx 80 -les_ny 30 -les_sgs dynamic)
 dcflow_test(restart_les_2to1 "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 2
             --n2 1 --steps 40 --rtol 1e-6 --out ${CMAKE_CURRENT_BINARY_DIR}/restart_les21 -- ${LOCK})
+set(TG3D -options_file ${OPTS}/scenes/taylor_green_3d.opts -options_file ${OPTS}/methods/les.opts)
+dcflow_test(restart_les3d_n2 "mpi2;stability" ${DCTEST} restart --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 2
+            --steps 20 --rtol 0 --out ${CMAKE_CURRENT_BINARY_DIR}/restart_les3d -- ${TG3D} -les_nx 16 -les_ny 16
+            -les_nz 16)
 
 # --- output: the XDMF index names datasets that exist, with their shapes, units and provenance; ParaView opens it ---
 dcflow_test(output_les_run mpi2 ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 2
@@ -189,6 +199,17 @@ dcflow_test(output_les_paraview unit ${DCTEST} paraview ${CMAKE_CURRENT_BINARY_D
 set_tests_properties(output_les_run PROPERTIES FIXTURES_SETUP les_output)
 set_tests_properties(output_les_xdmf output_les_paraview PROPERTIES FIXTURES_REQUIRED les_output)
 set_tests_properties(output_les_paraview PROPERTIES SKIP_RETURN_CODE 77)
+# The same on a 3D grid: a 3DCoRectMesh (origin and spacing) that both readers open as the cube [0, 2 pi]^3, each
+# cell's rho and w where the (nz, ny, nx) datasets have them, the velocity (u, v, w).
+dcflow_test(output_les3d_run mpi2 ${DCTEST} run --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" -n 2
+            --out ${CMAKE_CURRENT_BINARY_DIR}/output_les3d -- ${TG3D} -les_nx 12 -les_ny 10 -les_nz 8 -t_end 1
+            -output_every 0.5)
+dcflow_test(output_les3d_xdmf unit ${DCTEST} xdmf ${CMAKE_CURRENT_BINARY_DIR}/output_les3d --metadata)
+dcflow_test(output_les3d_paraview unit ${DCTEST} paraview ${CMAKE_CURRENT_BINARY_DIR}/output_les3d
+            --lx 6.283185307179586 --ly 6.283185307179586 --lz 6.283185307179586)
+set_tests_properties(output_les3d_run PROPERTIES FIXTURES_SETUP les3d_output)
+set_tests_properties(output_les3d_xdmf output_les3d_paraview PROPERTIES FIXTURES_REQUIRED les3d_output)
+set_tests_properties(output_les3d_paraview PROPERTIES SKIP_RETURN_CODE 77)
 # Snapshots at their own times (check_snapshot_times.py): each at a multiple of -output_every, the one between two
 # steps the blend of their states (against checkpoints at those steps, to round-off), and the steps those of the
 # run without snapshots. With the blend's weights swapped (1 - theta for theta) the LES case fails by 0.13 in f.

@@ -18,7 +18,7 @@
       ParaView puts in the YZ plane); a Polyvertex topology has its connectivity; times increase. --metadata:
       every dataset of the files has a 'units' attribute, integer codes (kind, phase) a 'legend', and every snapshot file the
       root attributes method, scene, dcflow_version, git_commit.
-  dctest.py paraview DIR --lx LX --ly LY
+  dctest.py paraview DIR --lx LX --ly LY [--lz LZ]
       Opens DIR/snapshots.xmf in ParaView (pvbatch) with both readers, XDMFReader and Xdmf3ReaderS, and checks
       against the HDF5 files: the time values, bounds (x in [0, LX], y in [0, LY], z = 0; ISPH: the fluid
       particles), point and cell counts, array names, the velocity as 3 components, values in place (cell
@@ -170,9 +170,13 @@ def cmd_xdmf(a):
         topo, geo = g.find("Topology"), g.find("Geometry")
         if topo is None or geo is None:
             fail(f"grid {g.get('Name')} lacks a Topology or Geometry")
-        if geo.get("GeometryType") not in ("XY", "XYZ"):
+        # A 3D image by origin and spacing (both readers open it; tests/CMakeLists.txt, output_les3d_paraview).
+        image = topo.get("TopologyType") == "3DCoRectMesh" and geo.get("GeometryType") == "ORIGIN_DXDYDZ"
+        if geo.get("GeometryType") not in ("XY", "XYZ") and not image:
             fail(f"grid {g.get('Name')}: GeometryType {geo.get('GeometryType')} (ParaView's Xdmf3 reader needs "
                  "one XY or XYZ array; X_Y crashes it)")
+        if image and any(i.get("Precision") != "8" for i in geo.iter("DataItem")):
+            fail(f"grid {g.get('Name')}: origin and spacing without Precision 8 (read as single precision)")
         if topo.get("TopologyType") == "2DCoRectMesh":
             fail(f"grid {g.get('Name')}: a 2DCoRectMesh lands in ParaView's YZ plane")
         if topo.get("TopologyType") == "Polyvertex" and topo.find("DataItem") is None:
@@ -219,7 +223,7 @@ def cmd_paraview(a):
     with tempfile.TemporaryDirectory() as tmp:
         for reader in ("XDMFReader", "Xdmf3ReaderS"):
             try:
-                n += paraview_reader(reader, pvbatch, script, d, snaps, a.lx, a.ly, tol, tmp)
+                n += paraview_reader(reader, pvbatch, script, d, snaps, a.lx, a.ly, a.lz, tol, tmp)
             except Problem as e:
                 print("FAIL:", e)
                 problems.append(str(e))
@@ -233,7 +237,7 @@ class Problem(Exception):
     pass
 
 
-def paraview_reader(reader, pvbatch, script, d, snaps, lx, ly, tol, tmp):
+def paraview_reader(reader, pvbatch, script, d, snaps, lx, ly, lz, tol, tmp):
     """One reader's checks (raises Problem); returns the number of snapshots checked."""
     import h5py, numpy as np
     n = 0
@@ -259,8 +263,9 @@ def paraview_reader(reader, pvbatch, script, d, snaps, lx, ly, tol, tmp):
         arrays = {key.split("/", 2)[1] + ":" + key.split("/", 2)[2]: z[key] for key in z.files
                   if key.startswith(f"{k}/point/") or key.startswith(f"{k}/cell/")}
         where = f"{reader}, {fn}"
-        if abs(b[4]) > tol or abs(b[5]) > tol:
-            raise Problem(f"{where}: z bounds [{b[4]}, {b[5]}], not the plane z = 0")
+        if abs(b[4]) > tol or abs(b[5] - (lz or 0)) > tol:
+            raise Problem(f"{where}: z bounds [{b[4]}, {b[5]}], not " +
+                          (f"[0, {lz}]" if lz else "the plane z = 0"))
         with h5py.File(os.path.join(d, fn), "r") as h:
             if "particles" in h:
                 g = h["particles"]
@@ -281,6 +286,26 @@ def paraview_reader(reader, pvbatch, script, d, snaps, lx, ly, tol, tmp):
                 kinds = np.asarray(g["kind"]).ravel()
                 if "point:kind" in arrays and np.any(arrays["point:kind"].ravel() != kinds):
                     raise Problem(f"{where}: kind differs from particles/kind")
+            elif lz:  # a 3D grid: datasets (nz, ny, nx), the velocity (u, v, w)
+                nz, ny, nx = h["rho"].shape
+                want = [f"cell:{f}" for f in ("rho", "f", "u", "v", "w", "p", "velocity")]
+                if npts != (nx + 1) * (ny + 1) * (nz + 1) or ncells != nx * ny * nz:
+                    raise Problem(f"{where}: {npts} points and {ncells} cells, "
+                                  f"expected {(nx + 1) * (ny + 1) * (nz + 1)} and {nx * ny * nz}")
+                if np.max(np.abs(np.array(b) - [0, lx, 0, ly, 0, lz])) > tol:
+                    raise Problem(f"{where}: bounds {list(b)}, expected [0, {lx}] x [0, {ly}] x [0, {lz}]")
+                c = z[f"{k}/centres"]
+                i = np.floor(c[:, 0] / (lx / nx)).astype(int)
+                j = np.floor(c[:, 1] / (ly / ny)).astype(int)
+                kk = np.floor(c[:, 2] / (lz / nz)).astype(int)
+                rho = np.asarray(h["rho"])
+                for f in ("rho", "w"):
+                    a3 = np.asarray(h[f])
+                    if (f"cell:{f}" in arrays and
+                            np.max(np.abs(arrays[f"cell:{f}"].ravel() - a3[kk, j, i])) > tol * max(np.abs(a3).max(), 1e-30)):
+                        raise Problem(f"{where}: {f} is not where the HDF5 file has it (cell centres vs (nz, ny, nx))")
+                vel = arrays.get("cell:velocity")
+                ref = {f: np.asarray(h[f])[kk, j, i] for f in ("u", "v", "w")}
             else:
                 ny, nx = h["rho"].shape
                 want = [f"cell:{f}" for f in ("rho", "f", "u", "v", "p", "velocity")]
@@ -305,9 +330,11 @@ def paraview_reader(reader, pvbatch, script, d, snaps, lx, ly, tol, tmp):
             if vel.ndim != 2 or vel.shape[1] != 3:
                 raise Problem(f"{where}: velocity has shape {vel.shape}, not 3 components")
             scale = max(float(np.max(np.abs(vel))), 1e-30)
+            wz = np.ravel(ref["w"]) if "w" in ref else 0
             if (np.max(np.abs(vel[:, 0] - np.ravel(ref["u"]))) > tol * scale or
-                    np.max(np.abs(vel[:, 1] - np.ravel(ref["v"]))) > tol * scale or np.any(vel[:, 2] != 0)):
-                raise Problem(f"{where}: velocity is not (u, v, 0)")
+                    np.max(np.abs(vel[:, 1] - np.ravel(ref["v"]))) > tol * scale or
+                    np.max(np.abs(vel[:, 2] - wz)) > tol * scale):
+                raise Problem(f"{where}: velocity is not " + ("(u, v, w)" if "w" in ref else "(u, v, 0)"))
         n += 1
     last = len(snaps) - 1
     names = sorted(k.split("/", 1)[1] for k in z.files
@@ -526,6 +553,7 @@ def main():
     pv.add_argument("dir")
     pv.add_argument("--lx", type=float, required=True)
     pv.add_argument("--ly", type=float, required=True)
+    pv.add_argument("--lz", type=float, default=None, help="a 3D grid's depth (absent: 2D, the plane z = 0)")
     a = ap.parse_args()
     {"error": cmd_error, "ranks": cmd_ranks, "xdmf": cmd_xdmf, "paraview": cmd_paraview, "run": cmd_run,
      "restart": cmd_restart, "events": cmd_events, "signal": cmd_signal}[a.what](a)

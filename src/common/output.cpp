@@ -326,6 +326,25 @@ std::string XdmfUniformGrid(const std::string &h5, PetscInt nx, PetscInt ny,
   return o.str();
 }
 
+std::string XdmfUniformGrid3(const std::string &h5, const PetscInt n[3], const double h[3],
+                             const std::vector<XdmfField> &cells) {
+  std::ostringstream o;
+  o.precision(17);
+  // XDMF lists the slowest index first: z, y, x.
+  o << "<Grid Name=\"" << h5 << "\" GridType=\"Uniform\">\n"
+    << "<Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"" << n[2] + 1 << " " << n[1] + 1 << " "
+    << n[0] + 1 << "\"/>\n"
+    << "<Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n"
+    << "<DataItem Format=\"XML\" NumberType=\"Float\" Precision=\"8\" Dimensions=\"3\">0 0 0</DataItem>\n"
+    << "<DataItem Format=\"XML\" NumberType=\"Float\" Precision=\"8\" Dimensions=\"3\">" << h[2] << " "
+    << h[1] << " " << h[0] << "</DataItem>\n"
+    << "</Geometry>\n";
+  const std::string dims = std::to_string(n[2]) + " " + std::to_string(n[1]) + " " + std::to_string(n[0]);
+  for (const auto &f : cells) XdmfAttribute(o, h5, f.name, f, "Cell", dims);
+  o << "</Grid>\n";
+  return o.str();
+}
+
 std::string XdmfParticles(const std::string &h5, PetscInt n, const std::vector<XdmfField> &points) {
   std::ostringstream o;
   const std::string dims = std::to_string(n);

@@ -95,6 +95,11 @@ PetscErrorCode CreateUniformNodes(MPI_Comm comm, PetscInt nx, PetscInt ny, doubl
 // XDMF <Grid> for cell-centred datasets of shape (ny, nx) on a uniform grid with its nodes at kXdmfNodes.
 std::string XdmfUniformGrid(const std::string &h5file, PetscInt nx, PetscInt ny,
                             const std::vector<XdmfField> &cells);
+// XDMF <Grid> for cell-centred datasets of shape (nz, ny, nx) on a uniform 3D grid from the origin, cells
+// dx x dy x dz: a 3DCoRectMesh (origin and spacing, no coordinate dataset), which both of ParaView's XDMF
+// readers open as an image.
+std::string XdmfUniformGrid3(const std::string &h5file, const PetscInt n[3], const double h[3],
+                             const std::vector<XdmfField> &cells);
 // XDMF <Grid> for n particles: positions "particles/xy" (n, 2), vertex numbers "particles/vertex" (PetscInt,
 // 0..n-1: the Xdmf3 reader needs an explicit Polyvertex connectivity) and the point datasets
 // "particles/<name>".

@@ -3,10 +3,12 @@
 // (les_method.cpp):
 //   Transport(dt)      move the phase field to t^{n+1}                  (interface)
 //   Properties()       cell density and viscosity at t^{n+1}            (interface, viscosity)
-//   Explicit(Nu, Nv)   explicit accelerations added to the convection   (viscosity)
-//   Implicit(k, Us, Vs) implicit part of the predictor (I - k L) u* = Us  (viscosity with -les_viscous
-//   implicit) BodyForce(k, Us, Vs) face accelerations added to u* with weight k,
-//                      kept beside the pressure gradient so that a fluid at rest stays at rest (gravity)
+//   Explicit(N)        explicit accelerations added to the convection   (viscosity)
+//   Implicit(k, Us)    implicit part of the predictor (I - k L) u* = Us (viscosity with -les_viscous
+//   implicit) BodyForce(k, Us)   face accelerations added to u* with weight k, kept beside the pressure
+//   gradient so
+//                      that a fluid at rest stays at rest (gravity)
+// N and Us are the face components u, v (and w on a 3D grid; nullptr in 2D).
 //   StableDt(limit)    each effect's own time-step limit
 #pragma once
 #include "common/method.hpp"
@@ -25,10 +27,10 @@ public:
   virtual PetscErrorCode StableDt(LesState &s, DtLimit *lim) { return PETSC_SUCCESS; }
   virtual PetscErrorCode Transport(LesState &s, PetscReal dt) { return PETSC_SUCCESS; }
   virtual PetscErrorCode Commit() { return PETSC_SUCCESS; } // accept the transported field
-  virtual PetscErrorCode Explicit(LesState &s, Vec Nu, Vec Nv) { return PETSC_SUCCESS; }
-  virtual PetscErrorCode BodyForce(LesState &s, PetscReal k, Vec Us, Vec Vs) { return PETSC_SUCCESS; }
+  virtual PetscErrorCode Explicit(LesState &s, const Faces &N) { return PETSC_SUCCESS; }
+  virtual PetscErrorCode BodyForce(LesState &s, PetscReal k, const Faces &Us) { return PETSC_SUCCESS; }
   // Implicit part of the predictor: (I - k L) u* = Us in place; *ok = false with a message on a failed solve.
-  virtual PetscErrorCode Implicit(LesState &s, PetscReal k, Vec Us, Vec Vs, PetscInt *its, bool *ok,
+  virtual PetscErrorCode Implicit(LesState &s, PetscReal k, const Faces &Us, PetscInt *its, bool *ok,
                                   std::string *what) {
     return PETSC_SUCCESS;
   }

@@ -53,8 +53,9 @@ public:
     PetscCall(VecDestroy(&work_v_));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
-  PetscErrorCode BodyForce(LesState &s, PetscReal k, Vec Us, Vec Vs) override {
+  PetscErrorCode BodyForce(LesState &s, PetscReal k, const Faces &X) override {
     PetscScalar **rho, **vs;
+    const Vec Vs = X[1];
     PetscFunctionBeginUser;
     PetscCall(PetscLogEventBegin(ev_, 0, 0, 0, 0));
     const double g = s.scene->gravity, ra = s.scene->ambient.rho;

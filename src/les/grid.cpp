@@ -238,6 +238,18 @@ PetscErrorCode LesGrid::OwnedToGlobal(Vec Sl, Vec S) const {
   const PetscScalar **l;
   PetscScalar **s;
   PetscFunctionBeginUser;
+  if (dim == 3) {
+    const PetscScalar ***l3;
+    PetscScalar ***s3;
+    PetscCall(DMDAVecGetArrayRead(da, Sl, &l3));
+    PetscCall(DMDAVecGetArray(da, S, &s3));
+    for (PetscInt k = zs; k < zs + zm; ++k)
+      for (PetscInt j = ys; j < ys + ym; ++j)
+        for (PetscInt i = xs; i < xs + xm; ++i) s3[k][j][i] = l3[k][j][i];
+    PetscCall(DMDAVecRestoreArray(da, S, &s3));
+    PetscCall(DMDAVecRestoreArrayRead(da, Sl, &l3));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
   PetscCall(DMDAVecGetArrayRead(da, Sl, &l));
   PetscCall(DMDAVecGetArray(da, S, &s));
   for (PetscInt j = ys; j < ys + ym; ++j)

@@ -46,11 +46,12 @@ public:
   PetscErrorCode Restart(PetscViewer h5) override;
   void Describe(Json *j) const override;
   // Measured: ~730 B per cell resident at 1500 x 300 (the fields, their ghosts, the PPE matrix and
-  // BoomerAMG's hierarchy); a snapshot holds 8 doubles per cell.
+  // BoomerAMG's hierarchy); a snapshot holds 8 doubles per cell (10 in 3D).
   Footprint Estimate(const Scene &scene) const override {
-    PetscInt nx, ny;
-    Cells(scene, &nx, &ny);
-    return {800.0 * nx * ny, 64.0 * nx * ny};
+    PetscInt nx, ny, nz;
+    Cells(scene, &nx, &ny, &nz);
+    const double n = (double)nx * ny * nz;
+    return {(scene.ThreeD() ? 1200.0 : 800.0) * n, (scene.ThreeD() ? 80.0 : 64.0) * n};
   }
   void Define(Definition *d) const override;
   std::vector<std::string> ConstructedEffects() const override {
@@ -60,14 +61,15 @@ public:
   }
 
 private:
-  // The grid: -les_nx, -les_ny cells where given, else square cells of H / -les_resolution (H the scene's
-  // length scale), so that a method file fits any scene.
-  PetscInt nx_ = 0, ny_ = 0, resolution_ = 20;
-  PetscBool nx_set_ = PETSC_FALSE, ny_set_ = PETSC_FALSE;
-  void Cells(const Scene &scene, PetscInt *nx, PetscInt *ny) const {
+  // The grid: -les_nx, -les_ny (, -les_nz) cells where given, else square cells of H / -les_resolution (H
+  // the scene's length scale), so that a method file fits any scene. A 2D scene has nz = 1.
+  PetscInt nx_ = 0, ny_ = 0, nz_ = 1, resolution_ = 20;
+  PetscBool nx_set_ = PETSC_FALSE, ny_set_ = PETSC_FALSE, nz_set_ = PETSC_FALSE;
+  void Cells(const Scene &scene, PetscInt *nx, PetscInt *ny, PetscInt *nz) const {
     const double d = scene.H / resolution_;
     *nx = nx_set_ ? nx_ : std::max<PetscInt>(4, (PetscInt)std::lround(scene.lx / d));
     *ny = ny_set_ ? ny_ : std::max<PetscInt>(4, (PetscInt)std::lround(scene.ly / d));
+    *nz = !scene.ThreeD() ? 1 : nz_set_ ? nz_ : std::max<PetscInt>(4, (PetscInt)std::lround(scene.lz / d));
   }
   PetscInt convection_ = 1, time_ = 0, sgs_ = 0, viscous_ = 0, gradient_ = 0, dt_gravity_ = 1,
            viscosity_mean_ = 0;
@@ -83,6 +85,22 @@ private:
   bool outflow_ = false;
   PetscLogEvent ev_out_ = 0;
   Vec Us_ = nullptr, Vs_ = nullptr, Nu_ = nullptr, Nv_ = nullptr, Pn_ = nullptr, W_ = nullptr;
+  Vec Ws_ = nullptr, Nw_ = nullptr; // 3D: the z components of the predicted velocity and explicit terms
+  // The face fields as components (the third nullptr in 2D): committed, t^{n-1}, predicted, explicit terms.
+  Faces Committed() const { return {s_.U, s_.V, s_.W}; }
+  Faces Old() const { return {s_.Uold, s_.Vold, s_.Wold}; }
+  Faces Star() const { return {Us_, Vs_, Ws_}; }
+  Faces Explicit() const { return {Nu_, Nv_, Nw_}; }
+  Faces ExplicitOld() const { return {s_.Nu_old, s_.Nv_old, s_.Nw_old}; }
+  // The ghosted work copies Ul, Vl (, Wl) of X, and the largest sum of |u_d| / h_d over the cells in them.
+  PetscErrorCode Ghosts(const Faces &X) const {
+    return s_.g.dim == 3 ? s_.g.FillVelocityGhosts3(X[0], X[1], X[2], s_.Ul, s_.Vl, s_.Wl)
+                         : s_.g.FillVelocityGhosts(X[0], X[1], s_.Ul, s_.Vl);
+  }
+  PetscErrorCode Rate(PetscReal *rate) const {
+    const Vec Xl[3] = {s_.Ul, s_.Vl, s_.Wl};
+    return s_.g.dim == 3 ? MaxRate3(s_.g, Xl, rate) : MaxRate(s_.g, s_.Ul, s_.Vl, rate);
+  }
   PetscLogEvent ev_conv_ = 0;
   PetscInt mom_its_ = 0;
   bool setup_ = false;
@@ -90,19 +108,21 @@ private:
   // cell-centred velocity, dof 3 (u, v, 0: ParaView's vectors have 3 components) with the grid's ownership.
   DM node_da_ = nullptr, vel_da_ = nullptr;
   Vec Xy_ = nullptr, Vel_ = nullptr;
-  // Snapshots between two steps (made at the first): the kept state u, v, p, f, the right and top outlets
-  // (K_), and the state blended to the snapshot's time (B_), swapped in for the writer.
-  Vec K_[6] = {}, B_[6] = {};
+  // Snapshots between two steps (made at the first): the kept state u, v, p, f, the right and top outlets,
+  // w in 3D (K_), and the state blended to the snapshot's time (B_), swapped in for the writer.
+  static constexpr int kState = 7;
+  Vec K_[kState] = {}, B_[kState] = {};
   bool kept_ = false;
   PetscErrorCode SnapshotSetUp();
   PetscErrorCode WriteState(PetscViewer h5, const std::string &name, std::string *xdmf);
-  std::array<Vec *, 6> StateVecs() {
+  std::array<Vec *, kState> StateVecs() {
     return {&s_.U,
             &s_.V,
             &s_.P,
             phase_ ? &phase_->F : nullptr,
             Ub_[0] ? &Ub_[0] : nullptr,
-            Ub_[1] ? &Ub_[1] : nullptr};
+            Ub_[1] ? &Ub_[1] : nullptr,
+            s_.W ? &s_.W : nullptr};
   }
 
   PetscErrorCode Destroy();
@@ -123,13 +143,15 @@ private:
     PetscFunctionReturn(PETSC_SUCCESS);
   }
   PetscErrorCode Properties(Vec F);
-  PetscErrorCode CellCentred(Vec Out, int comp); // 0: u, 1: v at cell centres from the ghosted faces
+  PetscErrorCode CellCentred(Vec Out, int comp); // 0: u, 1: v (2: w) at cell centres from the ghosted faces
+  PetscErrorCode Diagnose3(Diagnostics *d);
 };
 
 PetscErrorCode LesMethod::SetFromOptions() {
   PetscFunctionBeginUser;
   PetscCall(OptionCheckInt("-les_nx"));
   PetscCall(OptionCheckInt("-les_ny"));
+  PetscCall(OptionCheckInt("-les_nz"));
   PetscCall(OptionCheckInt("-les_resolution"));
   for (const char *o : {"-les_cfl", "-les_cfl_max", "-les_dt_growth"}) PetscCall(OptionCheckReal(o));
   PetscOptionsBegin(PETSC_COMM_WORLD, NULL, "VOF-LES method (-method les; petsc_options/methods/les*.opts)",
@@ -142,6 +164,8 @@ PetscErrorCode LesMethod::SetFromOptions() {
       PetscOptionsInt("-les_nx", "Cells in x (default: from -les_resolution)", "", nx_, &nx_, &nx_set_));
   PetscCall(
       PetscOptionsInt("-les_ny", "Cells in y (default: from -les_resolution)", "", ny_, &ny_, &ny_set_));
+  PetscCall(PetscOptionsInt("-les_nz", "Cells in z, a 3D scene's (-domain_lz; default: from -les_resolution)",
+                            "", nz_, &nz_, &nz_set_));
   PetscCall(PetscOptionsReal("-les_cfl", "Courant number of the adaptive time step (sum over directions)", "",
                              cfl_, &cfl_, NULL));
   PetscCall(PetscOptionsReal("-les_cfl_max",
@@ -193,6 +217,7 @@ PetscErrorCode LesMethod::SetFromOptions() {
                "options -les_nx %d, -les_ny %d: need at least 4 cells each way", (int)nx_, (int)ny_);
   DcCheckInput(!nx_set_ || !ny_set_ || nx_ * (double)ny_ <= 1e9,
                "options -les_nx %d, -les_ny %d: more than 1e9 cells", (int)nx_, (int)ny_);
+  DcCheckInput(!nz_set_ || nz_ >= 1, "option -les_nz: %d must be >= 1", (int)nz_);
   PetscCall(OptionRequirePositive("-les_cfl", cfl_));
   DcCheckInput(cfl_ <= 0.5, "option -les_cfl: %.6g must be <= 0.5 (the VOF sweeps stay bounded below 1/2)",
                (double)cfl_);
@@ -214,9 +239,20 @@ PetscErrorCode LesMethod::SetUp(const Scene &scene) {
                  "option -bc_%s %s: method les provides wall, slip and outflow (an open free surface is the "
                  "interface with a light ambient fluid, e.g. air)",
                  SideName(k), BcName(scene.bc[k]));
-  DcCheckInput(!scene.ThreeD(),
-               "option -domain_lz %.6g: method les runs 2D scenes so far (its 3D grid is being built)",
-               (double)scene.lz);
+  if (scene.ThreeD()) { // what runs in 3D so far: one fluid, with viscosity (docs/design.md)
+    for (const auto &e : scene.effects.Names())
+      DcCheckInput(e == "viscosity",
+                   "option -effects %s: effect %s of method les runs 2D scenes so far (in 3D: viscosity)",
+                   scene.effects.Joined().c_str(), e.c_str());
+    DcCheckInput(sgs_ == 0, "option -les_sgs %s: the sub-grid models of method les run 2D scenes so far",
+                 sgs_names[sgs_]);
+    DcCheckInput(viscous_ == 0, "option -les_viscous implicit: method les has it in 2D scenes so far");
+    for (int k = 0; k < 6; ++k)
+      DcCheckInput(scene.bc[k] != Bc::Outflow,
+                   "option -bc_%s outflow: method les has wall, slip and periodic sides in 3D so far",
+                   SideName(k));
+  } else
+    DcCheckInput(!nz_set_, "option -les_nz %d: needs a 3D scene (-domain_lz)", (int)nz_);
   DcCheckInput(!scene.PeriodicY() || !scene.effects.Has("gravity"),
                "option -bc_bottom periodic: effect gravity acts along -y, and a column periodic in y has no "
                "floor to carry the weight (drop gravity from -effects, or make bottom and top walls)");
@@ -240,11 +276,11 @@ PetscErrorCode LesMethod::SetUp(const Scene &scene) {
   DcCheckInput(viscous_ == 0 || scene.effects.Has("viscosity"),
                "option -les_viscous implicit: needs effect viscosity in -effects (-effects %s)",
                scene.effects.Joined().c_str());
-  Cells(scene, &nx_, &ny_);
-  DcCheckInput(nx_ * (double)ny_ <= 1e9,
-               "options -les_nx %d, -les_ny %d (-les_resolution %d): more than 1e9 cells", (int)nx_, (int)ny_,
-               (int)resolution_);
-  PetscCall(s_.g.Create(scene, nx_, ny_));
+  Cells(scene, &nx_, &ny_, &nz_);
+  DcCheckInput(nx_ * (double)ny_ * nz_ <= 1e9,
+               "options -les_nx %d, -les_ny %d, -les_nz %d (-les_resolution %d): more than 1e9 cells",
+               (int)nx_, (int)ny_, (int)nz_, (int)resolution_);
+  PetscCall(s_.g.Create(scene, nx_, ny_, nz_));
   PetscCall(LogEvent("MomConvect", &ev_conv_));
   const DM da = s_.g.da;
   for (Vec *v :
@@ -258,6 +294,13 @@ PetscErrorCode LesMethod::SetUp(const Scene &scene) {
   PetscCall(PetscObjectSetName((PetscObject)s_.Vold, "v_face_old"));
   PetscCall(PetscObjectSetName((PetscObject)s_.Nu_old, "nu_old"));
   PetscCall(PetscObjectSetName((PetscObject)s_.Nv_old, "nv_old"));
+  if (s_.g.dim == 3) {
+    for (Vec *v : {&s_.W, &s_.Wold, &s_.Nw_old, &Ws_, &Nw_}) PetscCall(DMCreateGlobalVector(da, v));
+    PetscCall(DMCreateLocalVector(da, &s_.Wl));
+    PetscCall(PetscObjectSetName((PetscObject)s_.W, "w_face"));
+    PetscCall(PetscObjectSetName((PetscObject)s_.Wold, "w_face_old"));
+    PetscCall(PetscObjectSetName((PetscObject)s_.Nw_old, "nw_old"));
+  }
   for (int k = 0; k < 4; ++k) outflow_ = outflow_ || scene.bc[k] == Bc::Outflow;
   if (outflow_) PetscCall(LogEvent("Outflow", &ev_out_));
   for (int k = 0; k < 2; ++k)
@@ -295,14 +338,15 @@ PetscErrorCode LesMethod::Destroy() {
   PetscCall(sgsm_.Destroy());
   PetscCall(ppe_.Destroy());
   for (Vec *v :
-       {&s_.U,   &s_.V,   &s_.P,      &s_.Uold,   &s_.Vold,     &s_.Nu_old,   &s_.Nv_old, &Us_,      &Vs_,
-        &Nu_,    &Nv_,    &Pn_,       &W_,        &s_.Ul,       &s_.Vl,       &s_.Pl,     &s_.RHOl,  &s_.MUl,
-        &Ub_[0], &Ub_[1], &Ubnew_[0], &Ubnew_[1], &s_.g.Ubl[0], &s_.g.Ubl[1], &Ubold_[0], &Ubold_[1]})
+       {&s_.U,      &s_.V,      &s_.P,   &s_.Uold, &s_.Vold,   &s_.Nu_old, &s_.Nv_old,   &Us_,
+        &Vs_,       &Nu_,       &Nv_,    &Pn_,     &W_,        &s_.Ul,     &s_.Vl,       &s_.Pl,
+        &s_.RHOl,   &s_.MUl,    &Ub_[0], &Ub_[1],  &Ubnew_[0], &Ubnew_[1], &s_.g.Ubl[0], &s_.g.Ubl[1],
+        &Ubold_[0], &Ubold_[1], &s_.W,   &s_.Wold, &s_.Nw_old, &s_.Wl,     &Ws_,         &Nw_})
     PetscCall(VecDestroy(v));
   PetscCall(VecDestroy(&Xy_));
   PetscCall(VecDestroy(&Vel_));
-  for (int k = 0; k < 6; ++k) PetscCall(VecDestroy(&K_[k]));
-  for (int k = 0; k < 6; ++k) PetscCall(VecDestroy(&B_[k]));
+  for (int k = 0; k < kState; ++k) PetscCall(VecDestroy(&K_[k]));
+  for (int k = 0; k < kState; ++k) PetscCall(VecDestroy(&B_[k]));
   PetscCall(DMDestroy(&node_da_));
   PetscCall(DMDestroy(&vel_da_));
   PetscCall(s_.g.Destroy());
@@ -312,13 +356,32 @@ PetscErrorCode LesMethod::Destroy() {
 
 // Face velocities from differences of the stream function psi = (U0 / k) sin(k x) sin(k y) at the cell
 // corners (k = pi / L between slip walls, 2 pi / L between periodic sides) (u = dpsi/dy, v = -dpsi/dx):
-// discretely solenoidal, and second-order accurate face averages.
+// discretely solenoidal, and second-order accurate face averages. In 3D (a cube) the vortex of Brachet et
+// al. (1983): psi cos(k z) at the cell's z, and w = 0; the velocity stays solenoidal layer by layer.
 PetscErrorCode LesMethod::InitialTaylorGreen() {
   PetscScalar **u, **v;
   PetscFunctionBeginUser;
   const LesGrid &g = s_.g;
   const double U0 = s_.scene->initial_u0, k = s_.scene->TaylorGreenK();
   auto psi = [&](double x, double y) { return U0 / k * std::sin(k * x) * std::sin(k * y); };
+  if (g.dim == 3) {
+    PetscScalar ***u3, ***v3;
+    PetscCall(DMDAVecGetArray(g.da, s_.U, &u3));
+    PetscCall(DMDAVecGetArray(g.da, s_.V, &v3));
+    for (PetscInt kz = g.zs; kz < g.zs + g.zm; ++kz) {
+      const double cz = std::cos(k * g.Zc(kz));
+      for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
+        for (PetscInt i = g.xs; i < g.xs + g.xm; ++i) {
+          const double x = i * g.dx, y = j * g.dy;
+          u3[kz][j][i] = cz * (psi(x, y + g.dy) - psi(x, y)) / g.dy;
+          v3[kz][j][i] = -cz * (psi(x + g.dx, y) - psi(x, y)) / g.dx;
+        }
+    }
+    PetscCall(DMDAVecRestoreArray(g.da, s_.V, &v3));
+    PetscCall(DMDAVecRestoreArray(g.da, s_.U, &u3));
+    PetscCall(VecSet(s_.W, 0));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
   PetscCall(DMDAVecGetArray(g.da, s_.U, &u));
   PetscCall(DMDAVecGetArray(g.da, s_.V, &v));
   for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
@@ -416,8 +479,8 @@ PetscErrorCode LesMethod::Outflow(PetscReal dt, Vec Us, Vec Vs) {
 // Cell density (and viscosity) from the volume fraction; one fluid (the ambient) without the interface
 // effect.
 PetscErrorCode LesMethod::Properties(Vec F) {
-  PetscScalar **rho, **mu = nullptr;
-  const PetscScalar **f = nullptr;
+  PetscScalar *rho, *mu = nullptr;
+  const PetscScalar *f = nullptr;
   PetscFunctionBeginUser;
   const Scene &sc = *s_.scene;
   const DM da = s_.g.da;
@@ -425,22 +488,22 @@ PetscErrorCode LesMethod::Properties(Vec F) {
   if (F) {
     PetscCall(DMGetLocalVector(da, &Fl));
     PetscCall(s_.g.FillScalarGhosts(F, Fl));
-    PetscCall(DMDAVecGetArrayRead(da, Fl, &f));
+    PetscCall(VecGetArrayRead(Fl, &f));
   }
-  PetscCall(DMDAVecGetArray(da, s_.RHOl, &rho));
-  if (s_.MUl) PetscCall(DMDAVecGetArray(da, s_.MUl, &mu));
-  PetscInt gxs, gys, gxm, gym;
-  PetscCall(DMDAGetGhostCorners(da, &gxs, &gys, NULL, &gxm, &gym, NULL));
-  for (PetscInt j = gys; j < gys + gym; ++j)
-    for (PetscInt i = gxs; i < gxs + gxm; ++i) {
-      const double a = f ? PetscRealPart(f[j][i]) : 0.0;
-      rho[j][i] = a * sc.dense.rho + (1 - a) * sc.ambient.rho;
-      if (mu) mu[j][i] = a * sc.dense.Mu() + (1 - a) * sc.ambient.Mu();
-    }
-  if (mu) PetscCall(DMDAVecRestoreArray(da, s_.MUl, &mu));
-  PetscCall(DMDAVecRestoreArray(da, s_.RHOl, &rho));
+  // Cell by cell over the ghosted arrays (the same layout for the three local vectors, 2D or 3D).
+  PetscCall(VecGetArray(s_.RHOl, &rho));
+  if (s_.MUl) PetscCall(VecGetArray(s_.MUl, &mu));
+  PetscInt n;
+  PetscCall(VecGetLocalSize(s_.RHOl, &n));
+  for (PetscInt q = 0; q < n; ++q) {
+    const double a = f ? PetscRealPart(f[q]) : 0.0;
+    rho[q] = a * sc.dense.rho + (1 - a) * sc.ambient.rho;
+    if (mu) mu[q] = a * sc.dense.Mu() + (1 - a) * sc.ambient.Mu();
+  }
+  if (mu) PetscCall(VecRestoreArray(s_.MUl, &mu));
+  PetscCall(VecRestoreArray(s_.RHOl, &rho));
   if (F) {
-    PetscCall(DMDAVecRestoreArrayRead(da, Fl, &f));
+    PetscCall(VecRestoreArrayRead(Fl, &f));
     PetscCall(DMRestoreLocalVector(da, &Fl));
   }
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -449,8 +512,9 @@ PetscErrorCode LesMethod::Properties(Vec F) {
 PetscErrorCode LesMethod::StableDt(DtLimit *lim) {
   PetscReal rate;
   PetscFunctionBeginUser;
-  PetscCall(s_.g.FillVelocityGhosts(s_.U, s_.V, s_.Ul, s_.Vl));
-  PetscCall(MaxRate(s_.g, s_.Ul, s_.Vl, &rate));
+  const Faces Xn = Committed(), Xo = Old(), Xs = Star(), N = Explicit();
+  PetscCall(Ghosts(Xn));
+  PetscCall(Rate(&rate));
   if (time_ == 0 && s_.have_old) {
     // Under BDF2 the interface moves with u^n + (w/2) (u^n - u^{n-1}), w = dt / dt_old <= -les_dt_growth
     // (Step): bound its Courant number too, by |u^n| + (growth/2) |u^n - u^{n-1}| face by face.
@@ -466,24 +530,25 @@ PetscErrorCode LesMethod::StableDt(DtLimit *lim) {
       PetscFunctionReturn(PETSC_SUCCESS);
     };
     PetscReal rate_ext;
-    PetscCall(bound(Us_, s_.U, s_.Uold, Nu_));
-    PetscCall(bound(Vs_, s_.V, s_.Vold, Nv_));
+    for (int c = 0; c < s_.g.dim; ++c) PetscCall(bound(Xs[c], Xn[c], Xo[c], N[c]));
     for (int k = 0; k < 2; ++k) // the same bound on the right/top outlet faces (in the grid's Ubl)
       if (Ub_[k]) {
         PetscCall(bound(Ubnew_[k], Ub_[k], Ubold_[k], W_));
         PetscCall(DMGlobalToLocal(s_.g.da, Ubnew_[k], INSERT_VALUES, s_.g.Ubl[k]));
       }
-    PetscCall(s_.g.FillVelocityGhosts(Us_, Vs_, s_.Ul, s_.Vl));
-    PetscCall(MaxRate(s_.g, s_.Ul, s_.Vl, &rate_ext));
+    PetscCall(Ghosts(Xs));
+    PetscCall(Rate(&rate_ext));
     rate = PetscMax(rate, rate_ext);
     PetscCall(RestoreOutletGhosts());
-    PetscCall(s_.g.FillVelocityGhosts(s_.U, s_.V, s_.Ul, s_.Vl));
+    PetscCall(Ghosts(Xn));
   }
   if (rate > 0) lim->Min(cfl_ / rate, "cfl");
   for (auto &e : effects_) PetscCall(e->StableDt(s_, lim));
   if (sgsm_.Model() != SgsModel::None && sgsm_.NutMax() > 0 && !s_.viscous_implicit) {
     const double nu = PetscMax(s_.scene->dense.nu, s_.scene->ambient.nu) + sgsm_.NutMax();
-    lim->Min(0.25 / (nu * (1 / (s_.g.dx * s_.g.dx) + 1 / (s_.g.dy * s_.g.dy))), "sgs");
+    double ih2 = 1 / (s_.g.dx * s_.g.dx) + 1 / (s_.g.dy * s_.g.dy);
+    if (s_.g.dim == 3) ih2 += 1 / (s_.g.dz * s_.g.dz);
+    lim->Min(0.25 / (nu * ih2), "sgs");
   }
   if (s_.dt_old > 0) lim->Min(growth_ * s_.dt_old, "growth");
   if (lim->dt == PETSC_MAX_REAL) lim->Min(0.01 * s_.scene->t_end, "t_end/100");
@@ -497,52 +562,55 @@ PetscErrorCode LesMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
   // the velocity and the buoyancy of the transported interface make an interfacial gravity wave grow by
   // (omega dt)^2 / 4 per radian (a water/air rest grew from round-off to 0.25 m/s in 12 s at dt = 5 ms); with
   // the extrapolation the pair is neutral, like symplectic Euler for the Euler scheme.
+  const int nc = s_.g.dim; // velocity components
+  const Faces Xn = Committed(), Xo = Old(), Xs = Star(), N = Explicit(), No = ExplicitOld();
   const bool extrapolate = time_ == 0 && s_.have_old;
   if (extrapolate) {
     const double w = dt / s_.dt_old, a = 1 + 0.5 * w, b = -0.5 * w;
-    PetscCall(VecAXPBYPCZ(Us_, a, b, 0, s_.U, s_.Uold));
-    PetscCall(VecAXPBYPCZ(Vs_, a, b, 0, s_.V, s_.Vold));
+    for (int c = 0; c < nc; ++c) PetscCall(VecAXPBYPCZ(Xs[c], a, b, 0, Xn[c], Xo[c]));
     for (int k = 0; k < 2; ++k) // right/top outlets: their faces live in the grid's Ubl (Ubnew_ is free here)
       if (Ub_[k]) {
         PetscCall(VecAXPBYPCZ(Ubnew_[k], a, b, 0, Ub_[k], Ubold_[k]));
         PetscCall(DMGlobalToLocal(s_.g.da, Ubnew_[k], INSERT_VALUES, s_.g.Ubl[k]));
       }
-    PetscCall(s_.g.FillVelocityGhosts(Us_, Vs_, s_.Ul, s_.Vl));
+    PetscCall(Ghosts(Xs));
   } else {
-    PetscCall(s_.g.FillVelocityGhosts(s_.U, s_.V, s_.Ul, s_.Vl));
+    PetscCall(Ghosts(Xn));
   }
   for (auto &e : effects_) PetscCall(e->Transport(s_, dt));
   if (extrapolate) {
     PetscCall(RestoreOutletGhosts());
-    PetscCall(s_.g.FillVelocityGhosts(s_.U, s_.V, s_.Ul, s_.Vl));
+    PetscCall(Ghosts(Xn));
   }
   // 2. Properties at t^{n+1}.
   PetscCall(Properties(phase_ ? phase_->Fnew : nullptr));
   // 3. Explicit terms at t^n; the sub-grid model adds rho nu_t to the viscosity first.
   PetscCall(sgsm_.Apply(s_.g, s_.Ul, s_.Vl, s_.RHOl, s_.MUl));
   PetscCall(PetscLogEventBegin(ev_conv_, 0, 0, 0, 0));
-  PetscCall(ConvectionTerm(s_.g, (Convection)convection_, s_.Ul, s_.Vl, Nu_, Nv_));
+  if (nc == 3) {
+    const Vec Xl[3] = {s_.Ul, s_.Vl, s_.Wl};
+    PetscCall(ConvectionTerm3(s_.g, (Convection)convection_, Xl, N.data()));
+  } else
+    PetscCall(ConvectionTerm(s_.g, (Convection)convection_, s_.Ul, s_.Vl, Nu_, Nv_));
   PetscCall(PetscLogEventEnd(ev_conv_, 0, 0, 0, 0));
-  for (auto &e : effects_) PetscCall(e->Explicit(s_, Nu_, Nv_));
+  for (auto &e : effects_) PetscCall(e->Explicit(s_, N));
   // 4. Predictor: variable-step BDF2 with extrapolated explicit terms (omega = dt/dt_old).
   const bool bdf2 = time_ == 0 && s_.have_old;
   const double w = bdf2 ? dt / s_.dt_old : 0;
   const double a0 = bdf2 ? (1 + 2 * w) / (1 + w) : 1, a1 = bdf2 ? -(1 + w) : -1,
                a2 = bdf2 ? w * w / (1 + w) : 0;
   const double e1 = bdf2 ? 1 + w : 1, e2 = bdf2 ? -w : 0;
-  for (int c = 0; c < 2; ++c) {
-    Vec X = c ? Vs_ : Us_, Xn = c ? s_.V : s_.U, Xo = c ? s_.Vold : s_.Uold, N = c ? Nv_ : Nu_,
-        No = c ? s_.Nv_old : s_.Nu_old;
-    PetscCall(VecAXPBY(X, -a1 / a0, 0.0, Xn));
-    if (bdf2) PetscCall(VecAXPY(X, -a2 / a0, Xo));
-    PetscCall(VecAXPY(X, dt * e1 / a0, N));
-    if (bdf2) PetscCall(VecAXPY(X, dt * e2 / a0, No));
+  for (int c = 0; c < nc; ++c) {
+    PetscCall(VecAXPBY(Xs[c], -a1 / a0, 0.0, Xn[c]));
+    if (bdf2) PetscCall(VecAXPY(Xs[c], -a2 / a0, Xo[c]));
+    PetscCall(VecAXPY(Xs[c], dt * e1 / a0, N[c]));
+    if (bdf2) PetscCall(VecAXPY(Xs[c], dt * e2 / a0, No[c]));
   }
   {
     PetscInt its = 0;
     bool ok = true;
     std::string what;
-    for (auto &e : effects_) PetscCall(e->Implicit(s_, dt / a0, Us_, Vs_, &its, &ok, &what));
+    for (auto &e : effects_) PetscCall(e->Implicit(s_, dt / a0, Xs, &its, &ok, &what));
     if (!ok) {
       res->ok = false, res->what = what;
       PetscCall(Rollback());
@@ -550,27 +618,26 @@ PetscErrorCode LesMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
     }
     mom_its_ = its;
   }
-  for (auto &e : effects_) PetscCall(e->BodyForce(s_, dt / a0, Us_, Vs_));
+  for (auto &e : effects_) PetscCall(e->BodyForce(s_, dt / a0, Xs));
   // 5. Projection, with the outlet velocity at t^{n+1}.
   if (outflow_) PetscCall(Outflow(dt, Us_, Vs_));
   bool ok;
   std::string what;
   PetscCall(VecCopy(s_.P, Pn_));
-  PetscCall(ppe_.Project(s_.g, s_.RHOl, a0 / dt, Us_, Vs_, s_.Ul, s_.Vl, Pn_, s_.Pl, &res->ppe_iterations,
-                         &ok, &what));
+  PetscCall(ppe_.Project(s_.g, s_.RHOl, a0 / dt, Us_, Vs_, Ws_, s_.Ul, s_.Vl, s_.Wl, Pn_, s_.Pl,
+                         &res->ppe_iterations, &ok, &what));
   if (!ok) {
     res->ok = false, res->what = what;
     PetscCall(Rollback());
     PetscFunctionReturn(PETSC_SUCCESS);
   }
   // 6. Check, then commit.
-  PetscReal rate, n1, n2;
-  PetscCall(VecNorm(Us_, NORM_INFINITY, &n1));
-  PetscCall(VecNorm(Vs_, NORM_INFINITY, &n2));
-  PetscCall(s_.g.FillVelocityGhosts(Us_, Vs_, s_.Ul, s_.Vl));
-  PetscCall(MaxRate(s_.g, s_.Ul, s_.Vl, &rate));
+  PetscReal rate, norm[3] = {0, 0, 0};
+  for (int c = 0; c < nc; ++c) PetscCall(VecNorm(Xs[c], NORM_INFINITY, &norm[c]));
+  PetscCall(Ghosts(Xs));
+  PetscCall(Rate(&rate));
   res->cfl = rate * dt;
-  if (!std::isfinite((double)(n1 + n2))) {
+  if (!std::isfinite((double)(norm[0] + norm[1] + norm[2]))) {
     res->ok = false, res->what = "NaN in the velocity after the projection; try a smaller -dt or -les_cfl";
     PetscCall(Rollback());
     PetscFunctionReturn(PETSC_SUCCESS);
@@ -590,12 +657,11 @@ PetscErrorCode LesMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
       PetscCall(VecCopy(Ub_[k], Ubold_[k]));
       PetscCall(VecCopy(Ubnew_[k], Ub_[k]));
     }
-  PetscCall(VecCopy(s_.U, s_.Uold));
-  PetscCall(VecCopy(s_.V, s_.Vold));
-  PetscCall(VecCopy(Us_, s_.U));
-  PetscCall(VecCopy(Vs_, s_.V));
-  PetscCall(VecCopy(Nu_, s_.Nu_old));
-  PetscCall(VecCopy(Nv_, s_.Nv_old));
+  for (int c = 0; c < nc; ++c) {
+    PetscCall(VecCopy(Xn[c], Xo[c]));
+    PetscCall(VecCopy(Xs[c], Xn[c]));
+    PetscCall(VecCopy(N[c], No[c]));
+  }
   PetscCall(VecCopy(Pn_, s_.P));
   for (auto &e : effects_) PetscCall(e->Commit());
   s_.dt_old = dt, s_.have_old = PETSC_TRUE, ++s_.parity;
@@ -605,6 +671,22 @@ PetscErrorCode LesMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
 PetscErrorCode LesMethod::CellCentred(Vec Out, int comp) {
   PetscScalar **a, **o;
   PetscFunctionBeginUser;
+  if (s_.g.dim == 3) {
+    const LesGrid &g = s_.g;
+    const PetscScalar ***a3;
+    PetscScalar ***o3;
+    const Vec L = comp == 0 ? s_.Ul : comp == 1 ? s_.Vl : s_.Wl;
+    const PetscInt e[3] = {comp == 0, comp == 1, comp == 2};
+    PetscCall(DMDAVecGetArrayRead(g.da, L, &a3));
+    PetscCall(DMDAVecGetArray(g.da, Out, &o3));
+    for (PetscInt k = g.zs; k < g.zs + g.zm; ++k)
+      for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
+        for (PetscInt i = g.xs; i < g.xs + g.xm; ++i)
+          o3[k][j][i] = 0.5 * (a3[k][j][i] + a3[k + e[2]][j + e[1]][i + e[0]]);
+    PetscCall(DMDAVecRestoreArray(g.da, Out, &o3));
+    PetscCall(DMDAVecRestoreArrayRead(g.da, L, &a3));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
   Vec L = comp == 0 ? s_.Ul : s_.Vl;
   PetscCall(DMDAVecGetArrayRead(s_.g.da, L, &a));
   PetscCall(DMDAVecGetArray(s_.g.da, Out, &o));
@@ -622,6 +704,10 @@ PetscErrorCode LesMethod::Diagnose(Diagnostics *d) {
   PetscFunctionBeginUser;
   const LesGrid &g = s_.g;
   const Scene &sc = *s_.scene;
+  if (g.dim == 3) {
+    PetscCall(Diagnose3(d));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
   PetscCall(g.FillVelocityGhosts(s_.U, s_.V, s_.Ul, s_.Vl));
   PetscCall(Properties(phase_ ? phase_->F : nullptr));
   PetscReal pmax; // the largest pressure (less the ambient's hydrostatic part): wall-impact peaks
@@ -694,11 +780,53 @@ PetscErrorCode LesMethod::Diagnose(Diagnostics *d) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+// 3D, one fluid so far: the kinetic energy, the largest divergence, speed and pressure.
+PetscErrorCode LesMethod::Diagnose3(Diagnostics *d) {
+  const PetscScalar *x[3], *rho;
+  PetscFunctionBeginUser;
+  const LesGrid &g = s_.g;
+  PetscCall(Ghosts(Committed()));
+  PetscCall(Properties(phase_ ? phase_->F : nullptr));
+  PetscReal pmax;
+  PetscCall(VecMax(s_.P, NULL, &pmax));
+  const Vec Xl[3] = {s_.Ul, s_.Vl, s_.Wl};
+  for (int c = 0; c < 3; ++c) PetscCall(VecGetArrayRead(Xl[c], &x[c]));
+  PetscCall(VecGetArrayRead(s_.RHOl, &rho));
+  PetscInt gxs, gys, gzs, gxm, gym;
+  PetscCall(DMDAGetGhostCorners(g.da, &gxs, &gys, &gzs, &gxm, &gym, NULL));
+  const PetscInt st[3] = {1, gxm, gxm * gym};
+  const double h[3] = {g.dx, g.dy, g.dz}, vol = g.dx * g.dy * g.dz;
+  double ke = 0, mx[2] = {0, 0}; // ke | div, speed
+  for (PetscInt k = g.zs; k < g.zs + g.zm; ++k)
+    for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
+      for (PetscInt i = g.xs; i < g.xs + g.xm; ++i) {
+        const PetscInt p = (i - gxs) + (j - gys) * st[1] + (k - gzs) * st[2];
+        double u2 = 0, div = 0;
+        for (int c = 0; c < 3; ++c) {
+          const double uc = 0.5 * (x[c][p] + x[c][p + st[c]]);
+          u2 += uc * uc;
+          div += (x[c][p + st[c]] - x[c][p]) / h[c];
+        }
+        ke += 0.5 * rho[p] * u2 * vol;
+        mx[0] = PetscMax(mx[0], std::fabs(div));
+        mx[1] = PetscMax(mx[1], std::sqrt(u2));
+      }
+  PetscCall(VecRestoreArrayRead(s_.RHOl, &rho));
+  for (int c = 0; c < 3; ++c) PetscCall(VecRestoreArrayRead(Xl[c], &x[c]));
+  double gke, gmx[2];
+  PetscCallMPI(MPI_Allreduce(&ke, &gke, 1, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD));
+  PetscCallMPI(MPI_Allreduce(mx, gmx, 2, MPI_DOUBLE, MPI_MAX, PETSC_COMM_WORLD));
+  d->mass_dense = 0, d->kinetic_energy = gke, d->front_x = 0, d->nose_x = 0;
+  d->extra = {{"f_min", 0.0}, {"f_max", 0.0}, {"u_max", gmx[1]}, {"p_max", pmax}, {"div_max", gmx[0]}};
+  d->extra.emplace_back("ppe_pc_rebuilt", ppe_.Rebuilt() ? 1.0 : 0.0);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode LesMethod::SnapshotSetUp() {
   const LesGrid &g = s_.g;
   PetscFunctionBeginUser;
-  if (Xy_) PetscFunctionReturn(PETSC_SUCCESS);
-  PetscCall(CreateUniformNodes(PETSC_COMM_WORLD, g.nx, g.ny, g.dx, g.dy, &node_da_, &Xy_));
+  if (vel_da_) PetscFunctionReturn(PETSC_SUCCESS);
+  if (g.dim == 2) PetscCall(CreateUniformNodes(PETSC_COMM_WORLD, g.nx, g.ny, g.dx, g.dy, &node_da_, &Xy_));
   PetscCall(DMDACreateCompatibleDMDA(g.da, 3, &vel_da_));
   PetscCall(DMCreateGlobalVector(vel_da_, &Vel_));
   PetscCall(PetscObjectSetName((PetscObject)Vel_, "velocity"));
@@ -710,7 +838,7 @@ PetscErrorCode LesMethod::KeepState(bool keep) {
   kept_ = keep;
   if (!keep) PetscFunctionReturn(PETSC_SUCCESS);
   auto state = StateVecs();
-  for (int k = 0; k < 6; ++k)
+  for (int k = 0; k < kState; ++k)
     if (state[k]) {
       if (!K_[k]) PetscCall(VecDuplicate(*state[k], &K_[k]));
       PetscCall(VecCopy(*state[k], K_[k]));
@@ -729,7 +857,7 @@ PetscErrorCode LesMethod::WriteSnapshot(PetscViewer h5, const std::string &name,
   // Every field linear in time between the two steps: u, v (each solenoidal, so their blend is too), p and
   // f (bounded in [0, 1] by the blend).
   auto state = StateVecs();
-  for (int k = 0; k < 6; ++k)
+  for (int k = 0; k < kState; ++k)
     if (state[k]) {
       if (!B_[k]) {
         const char *name;
@@ -743,11 +871,11 @@ PetscErrorCode LesMethod::WriteSnapshot(PetscViewer h5, const std::string &name,
     }
   PetscCall(RestoreOutletGhosts()); // the grid's outlet ghosts from the blended outlets
   PetscCall(WriteState(h5, name, xdmf));
-  for (int k = 0; k < 6; ++k)
+  for (int k = 0; k < kState; ++k)
     if (state[k]) std::swap(*state[k], B_[k]);
   // The work copies the writer filled, back to the current state (as after a snapshot of it).
   PetscCall(RestoreOutletGhosts());
-  PetscCall(s_.g.FillVelocityGhosts(s_.U, s_.V, s_.Ul, s_.Vl));
+  PetscCall(Ghosts(Committed()));
   PetscCall(Properties(phase_ ? phase_->F : nullptr));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
@@ -756,10 +884,11 @@ PetscErrorCode LesMethod::WriteState(PetscViewer h5, const std::string &name, st
   const LesGrid &g = s_.g;
   PetscFunctionBeginUser;
   PetscCall(SnapshotSetUp());
-  PetscCall(s_.g.FillVelocityGhosts(s_.U, s_.V, s_.Ul, s_.Vl));
+  PetscCall(Ghosts(Committed()));
   PetscCall(Properties(phase_ ? phase_->F : nullptr));
   PetscCall(WriteFileInfo(h5, Name(), *s_.scene));
-  PetscCall(VecView(Xy_, h5));
+  const bool three = g.dim == 3;
+  if (!three) PetscCall(VecView(Xy_, h5));
   // rho from the ghosted cell density (owned part), then the rest.
   PetscCall(g.OwnedToGlobal(s_.RHOl, W_));
   PetscCall(PetscObjectSetName((PetscObject)W_, "rho"));
@@ -772,9 +901,9 @@ PetscErrorCode LesMethod::WriteState(PetscViewer h5, const std::string &name, st
     PetscCall(VecView(W_, h5));
   }
   PetscCall(VecSet(Vel_, 0));
-  for (int c = 0; c < 2; ++c) {
+  for (int c = 0; c < g.dim; ++c) {
     PetscCall(CellCentred(W_, c));
-    PetscCall(PetscObjectSetName((PetscObject)W_, c ? "v" : "u"));
+    PetscCall(PetscObjectSetName((PetscObject)W_, c == 0 ? "u" : c == 1 ? "v" : "w"));
     PetscCall(VecView(W_, h5));
     PetscCall(VecStrideScatter(W_, c, Vel_, INSERT_VALUES));
   }
@@ -789,12 +918,20 @@ PetscErrorCode LesMethod::WriteState(PetscViewer h5, const std::string &name, st
         std::tuple{"f", "1", "dense fluid volume fraction of the cell"},
         std::tuple{"u", "m/s", "x velocity at cell centres"},
         std::tuple{"v", "m/s", "y velocity at cell centres"},
-        std::tuple{"velocity", "m/s", "(u, v, 0) at cell centres"}, std::tuple{"p", "Pa", pdesc}}) {
+        std::tuple{"w", "m/s", "z velocity at cell centres"},
+        std::tuple{"velocity", "m/s", three ? "(u, v, w) at cell centres" : "(u, v, 0) at cell centres"},
+        std::tuple{"p", "Pa", pdesc}}) {
+    if ((d == std::string(kXdmfNodes) && three) || (d == std::string("w") && !three)) continue;
     PetscCall(WriteDatasetInfo(h5, std::string("/") + d, units));
     PetscCall(
         PetscViewerHDF5WriteAttribute(h5, (std::string("/") + d).c_str(), "description", PETSC_STRING, what));
   }
-  *xdmf = XdmfUniformGrid(name, g.nx, g.ny, {{"rho"}, {"f"}, {"u"}, {"v"}, {"p"}, {"velocity", 3}});
+  if (three) {
+    const PetscInt n[3] = {g.nx, g.ny, g.nz};
+    const double h[3] = {g.dx, g.dy, g.dz};
+    *xdmf = XdmfUniformGrid3(name, n, h, {{"rho"}, {"f"}, {"u"}, {"v"}, {"w"}, {"p"}, {"velocity", 3}});
+  } else
+    *xdmf = XdmfUniformGrid(name, g.nx, g.ny, {{"rho"}, {"f"}, {"u"}, {"v"}, {"p"}, {"velocity", 3}});
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
@@ -802,10 +939,13 @@ PetscErrorCode LesMethod::Checkpoint(PetscViewer h5) {
   PetscFunctionBeginUser;
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "les_nx", PETSC_INT, &s_.g.nx));
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "les_ny", PETSC_INT, &s_.g.ny));
+  PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "les_nz", PETSC_INT, &s_.g.nz));
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "les_dt_old", PETSC_REAL, &s_.dt_old));
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "les_have_old", PETSC_BOOL, &s_.have_old));
   PetscCall(PetscViewerHDF5WriteAttribute(h5, "/", "les_parity", PETSC_INT, &s_.parity));
   for (Vec v : {s_.U, s_.V, s_.P, s_.Uold, s_.Vold, s_.Nu_old, s_.Nv_old}) PetscCall(VecView(v, h5));
+  if (s_.g.dim == 3)
+    for (Vec v : {s_.W, s_.Wold, s_.Nw_old}) PetscCall(VecView(v, h5));
   for (int k = 0; k < 2; ++k)
     if (Ub_[k]) {
       PetscCall(VecView(Ub_[k], h5));
@@ -819,18 +959,22 @@ PetscErrorCode LesMethod::Checkpoint(PetscViewer h5) {
 }
 
 PetscErrorCode LesMethod::Restart(PetscViewer h5) {
-  PetscInt nx, ny;
+  PetscInt nx, ny, nz = 1;
+  PetscBool has_nz;
   PetscFunctionBeginUser;
   PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "les_nx", PETSC_INT, NULL, &nx));
   PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "les_ny", PETSC_INT, NULL, &ny));
-  DcCheckInput(nx == s_.g.nx && ny == s_.g.ny,
-               "option -restart: checkpoint grid %dx%d differs from -les_nx %d "
-               "-les_ny %d",
-               (int)nx, (int)ny, (int)s_.g.nx, (int)s_.g.ny);
+  PetscCall(PetscViewerHDF5HasAttribute(h5, "/", "les_nz", &has_nz));
+  if (has_nz) PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "les_nz", PETSC_INT, NULL, &nz));
+  DcCheckInput(nx == s_.g.nx && ny == s_.g.ny && nz == s_.g.nz,
+               "option -restart: checkpoint grid %dx%dx%d differs from -les_nx %d -les_ny %d -les_nz %d",
+               (int)nx, (int)ny, (int)nz, (int)s_.g.nx, (int)s_.g.ny, (int)s_.g.nz);
   PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "les_dt_old", PETSC_REAL, NULL, &s_.dt_old));
   PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "les_have_old", PETSC_BOOL, NULL, &s_.have_old));
   PetscCall(PetscViewerHDF5ReadAttribute(h5, "/", "les_parity", PETSC_INT, NULL, &s_.parity));
   for (Vec v : {s_.U, s_.V, s_.P, s_.Uold, s_.Vold, s_.Nu_old, s_.Nv_old}) PetscCall(VecLoad(v, h5));
+  if (s_.g.dim == 3)
+    for (Vec v : {s_.W, s_.Wold, s_.Nw_old}) PetscCall(VecLoad(v, h5));
   for (int k = 0; k < 2; ++k)
     if (Ub_[k]) {
       PetscCall(VecLoad(Ub_[k], h5));
@@ -852,6 +996,7 @@ void LesMethod::Define(Definition *d) const {
   d->Add("-method", "les");
   d->Add("-les_nx", std::to_string(nx_));
   d->Add("-les_ny", std::to_string(ny_));
+  if (s_.g.dim == 3) d->Add("-les_nz", std::to_string(nz_));
   d->Add("-les_convection", convection_names[convection_]);
   d->Add("-les_time", time_names[time_]);
   d->Add("-les_sgs", sgs_names[sgs_]);
@@ -863,9 +1008,10 @@ void LesMethod::Define(Definition *d) const {
 }
 
 void LesMethod::Describe(Json *j) const {
-  j->Int("cells", (long long)s_.g.nx * s_.g.ny);
+  j->Int("cells", (long long)s_.g.nx * s_.g.ny * s_.g.nz);
   Json grid;
   grid.Int("nx", s_.g.nx).Int("ny", s_.g.ny).Num("dx", s_.g.dx).Num("dy", s_.g.dy);
+  if (s_.g.dim == 3) grid.Int("nz", s_.g.nz).Num("dz", s_.g.dz);
   j->Obj("grid", grid);
   j->Str("les_convection", convection_names[convection_]).Str("les_time", time_names[time_]);
   j->Str("les_sgs", sgs_names[sgs_]).Num("les_cfl", cfl_).Str("les_viscous", viscous_names[viscous_]);

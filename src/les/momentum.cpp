@@ -131,4 +131,142 @@ PetscErrorCode MaxRate(const LesGrid &g, Vec Ul, Vec Vl, PetscReal *rate) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+namespace {
+
+// Flat access to ghosted 3D local vectors: index of cell (i, j, k) and the stride of each direction.
+struct Local3 {
+  PetscInt gxs, gys, gzs, gxm, gym, st[3];
+  explicit Local3(const LesGrid &g) {
+    PetscInt gzm;
+    (void)DMDAGetGhostCorners(g.da, &gxs, &gys, &gzs, &gxm, &gym, &gzm);
+    st[0] = 1, st[1] = gxm, st[2] = gxm * gym;
+  }
+  PetscInt At(PetscInt i, PetscInt j, PetscInt k) const {
+    return (i - gxs) + (j - gys) * st[1] + (k - gzs) * st[2];
+  }
+};
+
+// The arrays of three ghosted local vectors (read) and three global ones (write, DMDA-indexed).
+struct Arrays3 {
+  const PetscScalar *x[3] = {};
+  PetscScalar ***n[3] = {};
+};
+
+// The pair loop of the 3D terms: for each owned cell p = (i, j, k) and component c whose face there is free,
+// the sum over directions d of pair(xc, xd, sc, sd, c, d, p) (the components and strides of c and d), given
+// to done(c, p, n, sum) with n the term's entry; fixed(n) on the fixed faces.
+template <class Pair, class Done, class Fixed>
+void ForFacePairs(const LesGrid &g, const Local3 &l, const Arrays3 &a, Pair pair, Done done, Fixed fixed) {
+  for (PetscInt k = g.zs; k < g.zs + g.zm; ++k)
+    for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
+      for (PetscInt i = g.xs; i < g.xs + g.xm; ++i) {
+        const PetscInt p = l.At(i, j, k), at[3] = {i, j, k};
+        for (int c = 0; c < 3; ++c) {
+          PetscScalar &n = a.n[c][k][j][i];
+          if (FaceFixed(g, c, at[c])) {
+            fixed(n);
+            continue;
+          }
+          double sum = 0;
+          for (int d = 0; d < 3; ++d) sum += pair(a.x[c], a.x[d], l.st[c], l.st[d], c, d, p);
+          done(c, p, n, sum);
+        }
+      }
+}
+
+} // namespace
+
+PetscErrorCode ConvectionTerm3(const LesGrid &g, Convection s, const Vec Xl[3], const Vec N[3]) {
+  Arrays3 a;
+  PetscFunctionBeginUser;
+  const Local3 l(g);
+  for (int c = 0; c < 3; ++c) {
+    PetscCall(VecGetArrayRead(Xl[c], &a.x[c]));
+    PetscCall(DMDAVecGetArray(g.da, N[c], &a.n[c]));
+  }
+  const double ih[3] = {1 / g.dx, 1 / g.dy, 1 / g.dz};
+  ForFacePairs(
+      g, l, a,
+      [&](const PetscScalar *xc, const PetscScalar *xd, PetscInt sc, PetscInt sd, int c, int d, PetscInt p) {
+        // Flux of x_c through the +d face of the control volume of face q.
+        auto flux = [&](PetscInt q) {
+          const double w = d == c ? 0.5 * (xc[q] + xc[q + sc]) : 0.5 * (xd[q + sd - sc] + xd[q + sd]);
+          return w * Face(s, w, xc[q - sd], xc[q], xc[q + sd], xc[q + 2 * sd]);
+        };
+        return (flux(p) - flux(p - sd)) * ih[d];
+      },
+      [](int, PetscInt, PetscScalar &n, double sum) { n = -sum; }, [](PetscScalar &n) { n = 0; });
+  for (int c = 0; c < 3; ++c) {
+    PetscCall(DMDAVecRestoreArray(g.da, N[c], &a.n[c]));
+    PetscCall(VecRestoreArrayRead(Xl[c], &a.x[c]));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode ViscousTerm3(const LesGrid &g, const Vec Xl[3], Vec MUl, Vec RHOl, const Vec N[3],
+                            bool harmonic) {
+  Arrays3 a;
+  const PetscScalar *mu, *rho;
+  PetscFunctionBeginUser;
+  const Local3 l(g);
+  for (int c = 0; c < 3; ++c) {
+    PetscCall(VecGetArrayRead(Xl[c], &a.x[c]));
+    PetscCall(DMDAVecGetArray(g.da, N[c], &a.n[c]));
+  }
+  PetscCall(VecGetArrayRead(MUl, &mu));
+  PetscCall(VecGetArrayRead(RHOl, &rho));
+  const double ih[3] = {1 / g.dx, 1 / g.dy, 1 / g.dz};
+  // The viscosity on the edge at the low corner (in c and d) of cell q, among its four cells: the mean of
+  // CornerViscosity.
+  auto edge_mu = [&](PetscInt q, PetscInt sc, PetscInt sd) {
+    const double m[4] = {mu[q], mu[q - sc], mu[q - sd], mu[q - sc - sd]};
+    if (!harmonic) return 0.25 * (m[0] + m[1] + m[2] + m[3]);
+    return m[0] > 0 && m[1] > 0 && m[2] > 0 && m[3] > 0 ? 4 / (1 / m[0] + 1 / m[1] + 1 / m[2] + 1 / m[3])
+                                                        : 0.0;
+  };
+  ForFacePairs(
+      g, l, a,
+      [&](const PetscScalar *xc, const PetscScalar *xd, PetscInt sc, PetscInt sd, int c, int d, PetscInt p) {
+        if (d == c) { // tau_cc = 2 mu dx_c/dx_c at the cell centres either side of the face
+          auto t = [&](PetscInt q) { return 2 * mu[q] * (xc[q + sc] - xc[q]) * ih[c]; };
+          return (t(p) - t(p - sc)) * ih[c];
+        }
+        // tau_cd = mu (dx_c/dx_d + dx_d/dx_c) on the edges either side along d
+        auto t = [&](PetscInt q) {
+          return edge_mu(q, sc, sd) * ((xc[q] - xc[q - sd]) * ih[d] + (xd[q] - xd[q - sc]) * ih[c]);
+        };
+        return (t(p + sd) - t(p)) * ih[d];
+      },
+      [&](int c, PetscInt p, PetscScalar &n, double sum) { n += sum / (0.5 * (rho[p] + rho[p - l.st[c]])); },
+      [](PetscScalar &) {});
+  PetscCall(VecRestoreArrayRead(RHOl, &rho));
+  PetscCall(VecRestoreArrayRead(MUl, &mu));
+  for (int c = 0; c < 3; ++c) {
+    PetscCall(DMDAVecRestoreArray(g.da, N[c], &a.n[c]));
+    PetscCall(VecRestoreArrayRead(Xl[c], &a.x[c]));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode MaxRate3(const LesGrid &g, const Vec Xl[3], PetscReal *rate) {
+  const PetscScalar *x[3];
+  PetscReal r = 0;
+  PetscFunctionBeginUser;
+  const Local3 l(g);
+  for (int c = 0; c < 3; ++c) PetscCall(VecGetArrayRead(Xl[c], &x[c]));
+  const double ih[3] = {1 / g.dx, 1 / g.dy, 1 / g.dz};
+  for (PetscInt k = g.zs; k < g.zs + g.zm; ++k)
+    for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
+      for (PetscInt i = g.xs; i < g.xs + g.xm; ++i) {
+        const PetscInt p = l.At(i, j, k);
+        double a = 0;
+        for (int c = 0; c < 3; ++c)
+          a += PetscMax(PetscAbsScalar(x[c][p]), PetscAbsScalar(x[c][p + l.st[c]])) * ih[c];
+        if (!(a <= r)) r = a; // NaN propagates
+      }
+  for (int c = 0; c < 3; ++c) PetscCall(VecRestoreArrayRead(Xl[c], &x[c]));
+  PetscCall(MPIU_Allreduce(&r, rate, 1, MPIU_REAL, MPIU_MAX, PETSC_COMM_WORLD));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 } // namespace dcflow

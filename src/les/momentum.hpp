@@ -28,12 +28,26 @@ inline double CornerViscosity(const PetscScalar *const *mu, PetscInt i, PetscInt
 }
 // Largest |u|/dx + |v|/dy over the owned cells (global max), from the ghosted velocities.
 PetscErrorCode MaxRate(const LesGrid &g, Vec Ul, Vec Vl, PetscReal *rate);
+
+// The same three on a 3D grid (g.dim == 3), for the components X[0..2] = u, v, w (ghosted) and their terms
+// N[0..2], each written once over a pair of directions: component c on its faces, fluxes through the faces
+// of its control volume normal to direction d. The 2D functions above are the pair loop unrolled (kept as
+// they are, so that 2D results stay identical to the bit). The viscous stress is the full one only (the
+// implicit viscosity is 2D so far).
+PetscErrorCode ConvectionTerm3(const LesGrid &g, Convection scheme, const Vec Xl[3], const Vec N[3]);
+PetscErrorCode ViscousTerm3(const LesGrid &g, const Vec Xl[3], Vec MUl, Vec RHOl, const Vec N[3],
+                            bool harmonic);
+PetscErrorCode MaxRate3(const LesGrid &g, const Vec Xl[3], PetscReal *rate);
 // Whether the face of u(i,j) / v(i,j) is a boundary face with a fixed normal velocity.
 inline bool UFixed(const LesGrid &g, PetscInt i) {
   return i == 0 && g.bc[Left] != Bc::Outflow && !g.periodic[0];
 }
 inline bool VFixed(const LesGrid &g, PetscInt j) {
   return j == 0 && g.bc[Bottom] != Bc::Outflow && !g.periodic[1];
+}
+// The same for component c at index n along c (3D: no outflow sides).
+inline bool FaceFixed(const LesGrid &g, int c, PetscInt n) {
+  return n == 0 && g.bc[2 * c] != Bc::Outflow && !g.periodic[c];
 }
 
 } // namespace dcflow

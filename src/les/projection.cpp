@@ -226,7 +226,9 @@ PetscErrorCode Projection::Assemble3(const LesGrid &g, Vec RHOl) {
             col[m] = {t[2], t[1], t[0], 0}, val[m++] = -w, diag += w;
           }
         col[m] = row, val[m++] = diag;
-        PetscCall(MatSetValuesStencil(A_, 1, &row, m, col, val, INSERT_VALUES));
+        // Added, not inserted: a periodic direction of one or two cells names the same column twice (its
+        // neighbours either side are one cell, or the cell itself), and each must count.
+        PetscCall(MatSetValuesStencil(A_, 1, &row, m, col, val, ADD_VALUES));
       }
   PetscCall(DMDAVecRestoreArrayRead(g.da, RHOl, &rho));
   PetscCall(MatAssemblyBegin(A_, MAT_FINAL_ASSEMBLY));
@@ -315,7 +317,7 @@ PetscErrorCode Projection::Restart(const LesGrid &g, PetscViewer h5) {
   PetscCall(VecLoad(w, h5));
   PetscCall(DMGlobalToLocal(g.da, w, INSERT_VALUES, rho_pc_));
   PetscCall(DMRestoreGlobalVector(g.da, &w));
-  PetscCall(Assemble(g, rho_pc_));
+  PetscCall(g.dim == 3 ? Assemble3(g, rho_pc_) : Assemble(g, rho_pc_));
   PetscCall(KSPSetOperators(ksp_, A_, A_));
   PetscCall(KSPSetReusePreconditioner(ksp_, PETSC_FALSE));
   PetscCall(KSPSetUp(ksp_));

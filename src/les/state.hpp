@@ -1,10 +1,14 @@
 // The state of the VOF-LES method that the step skeleton and its effects share.
 #pragma once
 #include "les/grid.hpp"
+#include <array>
 
 namespace dcflow {
 
 enum class Convection { Quick, VanLeer, Upwind };
+
+// A velocity-like field on the faces, one vector per component: u, v, and w in 3D (nullptr in 2D).
+using Faces = std::array<Vec, 3>;
 
 struct LesState {
   const Scene *scene = nullptr;
@@ -15,6 +19,9 @@ struct LesState {
   Vec Ul = nullptr, Vl = nullptr, Pl = nullptr; // ghosted work copies
   Vec RHOl = nullptr;                           // cell density for the step being taken (ghosted)
   Vec MUl = nullptr;                            // cell dynamic viscosity (ghosted); only with viscosity
+  // 3D only (g.dim == 3; nullptr in 2D): the z velocity w, its t^{n-1} value and explicit terms, its work
+  // copy.
+  Vec W = nullptr, Wold = nullptr, Nw_old = nullptr, Wl = nullptr;
   PetscReal dt_old = 0;
   PetscBool have_old = PETSC_FALSE;
   PetscInt parity = 0;                         // VOF sweep order, alternating every step

@@ -42,7 +42,7 @@ public:
              "capillary");
     return PETSC_SUCCESS;
   }
-  PetscErrorCode BodyForce(LesState &s, PetscReal k, Vec Us, Vec Vs) override;
+  PetscErrorCode BodyForce(LesState &s, PetscReal k, const Faces &X) override;
 
 private:
   PhaseField *phase_;
@@ -112,9 +112,10 @@ PetscErrorCode SurfaceTension::Curvature(const LesGrid &g) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-PetscErrorCode SurfaceTension::BodyForce(LesState &s, PetscReal k, Vec Us, Vec Vs) {
+PetscErrorCode SurfaceTension::BodyForce(LesState &s, PetscReal k, const Faces &X) {
   const PetscScalar **f, **kap, **rho;
   PetscScalar **us, **vs;
+  const Vec Us = X[0], Vs = X[1];
   PetscFunctionBeginUser;
   PetscCall(PetscLogEventBegin(ev_, 0, 0, 0, 0));
   const LesGrid &g = s.g;

@@ -80,3 +80,15 @@ dcflow_test(stability_rest_air_fixed_dt "stability;mpi2" ${DCTEST} run --dcflow 
 dcflow_test(verification_seiche_les "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_DIR}/check_seiche.py ${DCFLOW}
             "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/seiche_les -n 2 --tol 0.05 --
             -options_file ${OPTS}/scenes/internal_seiche.opts -method les -les_nx 80 -les_ny 40 -output_every 0.25)
+
+# The VOF-LES on a 3D grid (check_taylor_green_3d.py, whose head explains each case): a one-cell periodic depth is
+# the 2D grid; the Stokes decay of the 3D Taylor-Green vortex at Re = 1 (the z viscous terms); its breakdown at
+# Re = 1600 on 32^3 cells (the z convective terms), the dissipation peak against the spectral DNS's.
+foreach(case plane decay transition)
+  dcflow_test(verification_les3d_${case} "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_DIR}/check_taylor_green_3d.py
+              ${DCFLOW} "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/les3d_${case} --case ${case} -n 2)
+endforeach()
+# 1 and 2 ranks on a 3D grid split in z and y (24 x 20 x 16 cells): measured 1e-10 of the kinetic energy.
+dcflow_test(mpi2_les3d_ranks mpi2 ${DCTEST} ranks --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" --rtol 1e-8
+            --out ${CMAKE_CURRENT_BINARY_DIR}/les3d_ranks -- -options_file ${OPTS}/scenes/taylor_green_3d.opts
+            -options_file ${OPTS}/methods/les.opts -les_nx 24 -les_ny 20 -les_nz 16 -t_end 3)

@@ -1,0 +1,129 @@
+#!/usr/bin/python3
+"""The VOF-LES on a 3D grid, by the Taylor-Green vortex (scenes/taylor_green_3d.opts: a periodic cube of side
+2 pi, u = sin x cos y cos z, v = -cos x sin y cos z, w = 0; one fluid).
+
+  check_taylor_green_3d.py DCFLOW "MPIEXEC ..." OUT --case CASE [-n 2] [-- EXTRA dcflow OPTIONS]
+
+Cases:
+  plane       A 3D grid one cell deep with periodic front and back is the 2D grid: the 2D periodic vortex
+              (scenes/taylor_green_periodic.opts, 32 x 32) against the same box given -domain_lz 2 pi and
+              -les_nz 1, whose cell sits at z = pi (cos z = -1: the 2D vortex with its sign changed, which
+              is the vortex moved by pi along x). The 3D run's u, v, p at t = 1 s against the 2D run's moved
+              by half the box (16 cells), w = 0, to 1e-8 (u, v) and 1e-7 (p) of their largest magnitude:
+              the solvers' tolerances only (measured 2.3e-10 and 1.6e-9). With the pressure matrix's entries
+              inserted instead of added (a one-cell periodic direction names one column twice) max |div u|
+              after the projection is 1.3e-3 (bound 1e-6).
+  decay       At Re = 1 (nu = 1 m^2/s) the vortex decays as a Stokes flow: E(t) = E0 exp(-6 nu t) (each
+              component an eigenfunction of the Laplacian with eigenvalue -3 k^2, k = 1; the nonlinear
+              transfer is of order Re^2 here). The decay rate over E/E0 = exp(-1/2) on 24^3 cells within 1 %
+              of 6 nu (measured 0.9955; the discrete Laplacian's own 3 k^2 (1 - (k h)^2 / 12) is 0.9943).
+              Without the z terms of the viscous stress the rate is 2/3 of it.
+  transition  At Re = 1600 on 32^3 cells to t = 10 s the vortex stretches (the z terms of the convection) and
+              breaks down: the dissipation rate -dE/dt (per unit mass) rises from 6 nu E0 = 4.7e-4 to a peak
+              in [0.009, 0.016] m^2/s^3 (the 512^3 spectral DNS peaks at 0.0127 near t = 9 s: van Rees et
+              al. 2011, Brachet et al. 1983) at t in [4, 10] s (the coarse grid's peak comes early: measured
+              0.0123 at t = 5.6 s). Without the z terms of the convection and the viscous stress the
+              peak is 0.036 m^2/s^3.
+Prints each check; exits 1 on any failure.
+"""
+import argparse, csv, os, shlex, shutil, subprocess, sys
+
+import h5py
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+OPTS = os.path.join(HERE, "..", "..", "petsc_options")
+TWO_PI = "6.283185307179586"
+failures, passes = [], []
+
+
+def check(ok, what):
+    print(("PASS " if ok else "FAIL ") + what)
+    (passes if ok else failures).append(what)
+
+
+def run(a, name, opts):
+    out = os.path.join(a.out, name)
+    shutil.rmtree(out, ignore_errors=True)
+    cmd = shlex.split(a.mpiexec) + ["-n", str(a.n), a.dcflow] + opts + a.extra + ["-output_dir", out]
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    if p.returncode != 0:
+        print(p.stdout[-2000:], p.stderr[-2000:])
+        sys.exit(f"FAIL: {name}: dcflow exit {p.returncode}")
+    rows = list(csv.DictReader(open(os.path.join(out, "diagnostics.csv"))))
+    return out, {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}
+
+
+def last_snapshot(out):
+    rows = list(csv.DictReader(open(os.path.join(out, "snapshots.csv"))))
+    with h5py.File(os.path.join(out, rows[-1]["file"]), "r") as h:
+        return {k: np.squeeze(np.asarray(h[k])) for k in ("u", "v", "p") + (("w",) if "w" in h else ())}
+
+
+def energy(d):
+    return d["kinetic_energy"] / (2 * np.pi) ** 3  # per unit volume (rho = 1 kg/m^3)
+
+
+def case_plane(a):
+    scene = ["-options_file", os.path.join(OPTS, "scenes", "taylor_green_periodic.opts"),
+             "-options_file", os.path.join(OPTS, "methods", "les.opts"), "-les_nx", "32", "-les_ny", "32",
+             "-t_end", "1", "-output_every", "1"]
+    o2, _ = run(a, "plane_2d", scene)
+    o3, d3 = run(a, "plane_3d", scene + ["-domain_lz", TWO_PI, "-bc_front", "periodic", "-bc_back", "periodic",
+                                         "-les_nz", "1"])
+    s2, s3 = last_snapshot(o2), last_snapshot(o3)
+    for f, tol in (("u", 1e-8), ("v", 1e-8), ("p", 1e-7)):
+        moved = np.roll(s2[f], -s2[f].shape[1] // 2, axis=1)  # f(x + pi, y)
+        err = np.abs(s3[f] - moved).max() / np.abs(s2[f]).max()
+        check(err <= tol, f"plane: {f} of the one-cell 3D grid = {f}(x + pi, y) of the 2D grid: "
+                          f"{err:.2e} of max |{f}| <= {tol:.0e}")
+    check(np.abs(s3["w"]).max() <= 1e-12, f"plane: w = 0 (max |w| {np.abs(s3['w']).max():.1e})")
+    check(d3["div_max"].max() <= 1e-6, f"plane: max |div u| {d3['div_max'].max():.1e} <= 1e-6")
+
+
+def case_decay(a):
+    nu = 1.0
+    t_end = 0.5 / (6 * nu)
+    _, d = run(a, "decay", ["-options_file", os.path.join(OPTS, "scenes", "taylor_green_3d.opts"),
+                            "-options_file", os.path.join(OPTS, "methods", "les.opts"),
+                            "-les_nx", "24", "-les_ny", "24", "-les_nz", "24", "-ambient_nu", str(nu),
+                            "-t_end", repr(t_end)])
+    e = energy(d)
+    rate = -np.log(e[-1] / e[0]) / d["t"][-1]
+    check(abs(rate / (6 * nu) - 1) <= 0.01, f"decay: energy decay rate / (6 nu) = {rate / (6 * nu):.4f}, "
+                                            "within 1 % of 1 (the Stokes decay)")
+
+
+def case_transition(a):
+    _, d = run(a, "transition", ["-options_file", os.path.join(OPTS, "scenes", "taylor_green_3d.opts"),
+                                 "-options_file", os.path.join(OPTS, "methods", "les.opts"),
+                                 "-les_nx", "32", "-les_ny", "32", "-les_nz", "32", "-t_end", "10"])
+    t, e = d["t"], energy(d)
+    eps = -np.gradient(e, t)
+    k = int(np.argmax(eps))
+    check(abs(e[0] / 0.125 - 1) <= 0.02, f"transition: E0 = {e[0]:.5f} within 2 % of 1/8 (the cell-centred "
+                                         "velocity of the face values)")
+    check(0.009 <= eps[k] <= 0.016, f"transition: peak dissipation {eps[k]:.5f} m^2/s^3 in [0.009, 0.016] "
+                                    "(DNS 0.0127, van Rees et al. 2011)")
+    check(4 <= t[k] <= 10, f"transition: the peak at t = {t[k]:.2f} s in [4, 10] s (DNS: 9 s)")
+    check(eps[k] >= 10 * 6 * 6.25e-4 * e[0], f"transition: the peak {eps[k] / (6 * 6.25e-4 * e[0]):.1f} times "
+                                              "the laminar 6 nu E0, at least 10")
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument("dcflow")
+    p.add_argument("mpiexec")
+    p.add_argument("out")
+    p.add_argument("--case", required=True, choices=["plane", "decay", "transition"])
+    p.add_argument("-n", type=int, default=2)
+    p.add_argument("extra", nargs="*")
+    a = p.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    {"plane": case_plane, "decay": case_decay, "transition": case_transition}[a.case](a)
+    print(f"{len(passes)} passed, {len(failures)} failed")
+    sys.exit(1 if failures else 0)
+
+
+if __name__ == "__main__":
+    main()
