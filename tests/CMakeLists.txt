@@ -27,7 +27,8 @@ function(dcflow_test name labels)
 endfunction()
 
 # --- unit ---------------------------------------------------------------------------------------------------
-foreach(t plic scene hdf5 json sgs sgs_germano sph_kernel sph_halo sph_wall_function finite les_grid les_projection)
+foreach(t plic scene hdf5 json sgs sgs_germano sgs3 sgs3_germano sph_kernel sph_halo sph_wall_function finite
+         les_grid les_projection)
   add_executable(test_${t} unit/test_${t}.cpp)
   target_link_libraries(test_${t} PRIVATE dcflow_core)
   target_include_directories(test_${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -77,6 +78,17 @@ dcflow_test(unit_sgs_n2 "unit;verification;mpi2" ${MPIRUN} -n 2 $<TARGET_FILE:te
 # and CoefMean by x 3.00. < 1 s.
 dcflow_test(unit_sgs_germano_n1 "unit;verification" ${MPIRUN} -n 1 $<TARGET_FILE:test_sgs_germano>)
 dcflow_test(unit_sgs_germano_n2 "unit;verification;mpi2" ${MPIRUN} -n 2 $<TARGET_FILE:test_sgs_germano>)
+# The SGS models on a 3D grid (tests/unit/test_sgs3.cpp): each of the six shears x_c = gamma x_d, Smagorinsky's
+# nu_t = (C_s D Delta)^2 gamma (Van Driest at a no-slip wall of each orientation) and the dynamic model's 0.
+dcflow_test(unit_sgs3_n1 "unit;verification" ${MPIRUN} -n 1 $<TARGET_FILE:test_sgs3>)
+dcflow_test(unit_sgs3_n2 "unit;verification;mpi2" ${MPIRUN} -n 2 $<TARGET_FILE:test_sgs3>)
+# The dynamic model on a 3D grid (Sgs::Apply3) against an independent serial Germano-Lilly evaluation
+# (tests/unit/test_sgs3_germano.cpp): nu_t cell by cell on multi-mode analytic fields, all sides periodic (Lilly's
+# z-line average, every cell; C constant along z; CoefMean) and z slip walls (the local filter average, cells 4+
+# from the walls), grids split along x and along z on 2 ranks, to 1e-10 of max |nu_t|. Measured: 5.7e-16 at worst;
+# with alpha^2 = 2 in the reference, off by 0.69 .. 0.72; the z average replaced by the filter, 0.82 .. 1.04. < 2 s.
+dcflow_test(unit_sgs3_germano_n1 "unit;verification" ${MPIRUN} -n 1 $<TARGET_FILE:test_sgs3_germano>)
+dcflow_test(unit_sgs3_germano_n2 "unit;verification;mpi2" ${MPIRUN} -n 2 $<TARGET_FILE:test_sgs3_germano>)
 set(SGS_FP "$<TARGET_FILE:test_sgs> | grep fingerprint")
 dcflow_test(unit_sgs_ranks "unit;mpi2" sh -c "a=$(${MPIRUN_STR} -n 1 ${SGS_FP})
 b=$(${MPIRUN_STR} -n 2 ${SGS_FP})
@@ -118,9 +130,10 @@ cli_error(region_3d_count 1 "option -dense_region: needs 6 numbers per box x0,y0
 cli_error(region_3d_outside 1 "option -dense_region: box 0,0,0.05,0.3,0.2,0.2 needs 0 <= z0 < z1 <= 0.1"
           ${LOCK} -domain_lz 0.1 -dense_region 0,0,0.05,0.3,0.2,0.2)
 cli_error(sph_3d 1 "option -domain_lz 0.1: method sph runs 2D scenes" ${LOCK} -domain_lz 0.1 -method sph)
-cli_error(les_3d_effect 1 "of method les runs 2D scenes so far \\(in 3D: viscosity\\)" ${LOCK} -domain_lz 0.1)
-cli_error(les_3d_sgs 1 "option -les_sgs smagorinsky: the sub-grid models of method les run 2D scenes so far"
-          -options_file ${OPTS}/scenes/taylor_green_3d.opts -method les -les_sgs smagorinsky)
+cli_error(les_3d_effect 1 "effect surface_tension of method les runs 2D scenes so far"
+          -options_file ${OPTS}/scenes/lock_exchange_paper.opts -method les -domain_lz 0.1)
+cli_error(les_3d_sgs_dz 1 "option -les_sgs_dz 0.1: a 3D grid has its own cell depth"
+          -options_file ${OPTS}/scenes/taylor_green_3d.opts -method les -les_sgs smagorinsky -les_sgs_dz 0.1)
 cli_error(les_nz_2d 1 "option -les_nz 8: needs a 3D scene \\(-domain_lz\\)" ${LOCK} -les_nz 8)
 cli_error(les_nz_zero 1 "option -les_nz: 0 must be >= 1" -options_file ${OPTS}/scenes/taylor_green_3d.opts
           -method les -les_nz 0)
@@ -309,7 +322,7 @@ foreach(n 1 2)
   endif()
   dcflow_test(scene_walk_sph_n${n} "${l}" ${DCFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scene_walk.py ${DCFLOW}
               "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/scene_walk_sph_n${n} -n ${n} --method sph
-              --not-provided taylor_green_periodic --)
+              --not-provided taylor_green_periodic,taylor_green_3d,lock_exchange_3d --)
   dcflow_test(scene_walk_les_n${n} "${l}" ${DCFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scene_walk.py ${DCFLOW}
               "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/scene_walk_les_n${n} -n ${n} --method les
               --not-provided hydrostatic_tank,poiseuille --)

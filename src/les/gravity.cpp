@@ -42,9 +42,16 @@ public:
       PetscCall(VecWAXPY(work_v_, -1, s.Vold, s.V));
       PetscCall(VecNorm(work_u_, NORM_INFINITY, &du));
       PetscCall(VecNorm(work_v_, NORM_INFINITY, &dv));
+      if (s.W) { // 3D: the z faces' acceleration too (in work_u_, whose u part is read)
+        PetscReal dw;
+        PetscCall(VecWAXPY(work_u_, -1, s.Wold, s.W));
+        PetscCall(VecNorm(work_u_, NORM_INFINITY, &dw));
+        du = PetscMax(du, dw);
+      }
       a = std::max(PetscMax(du, dv) / s.dt_old, sc.gravity * (1 - sc.ambient.rho / sc.dense.rho));
     }
-    if (a > 0) lim->Min(0.5 * std::sqrt(PetscMin(s.g.dx, s.g.dy) / a), "gravity");
+    const double h = s.g.dim == 3 ? PetscMin(PetscMin(s.g.dx, s.g.dy), s.g.dz) : PetscMin(s.g.dx, s.g.dy);
+    if (a > 0) lim->Min(0.5 * std::sqrt(h / a), "gravity");
     PetscFunctionReturn(PETSC_SUCCESS);
   }
   PetscErrorCode Destroy() override {
@@ -59,6 +66,11 @@ public:
     PetscFunctionBeginUser;
     PetscCall(PetscLogEventBegin(ev_, 0, 0, 0, 0));
     const double g = s.scene->gravity, ra = s.scene->ambient.rho;
+    if (s.g.dim == 3) {
+      PetscCall(BodyForce3(s, k * g, ra, Vs));
+      PetscCall(PetscLogEventEnd(ev_, 0, 0, 0, 0));
+      PetscFunctionReturn(PETSC_SUCCESS);
+    }
     PetscCall(DMDAVecGetArrayRead(s.g.da, s.RHOl, &rho));
     PetscCall(DMDAVecGetArray(s.g.da, Vs, &vs));
     for (PetscInt j = s.g.ys; j < s.g.ys + s.g.ym; ++j)
@@ -76,6 +88,21 @@ public:
 private:
   PetscLogEvent ev_ = 0;
   Vec work_u_ = nullptr, work_v_ = nullptr; // u^n - u^{n-1} for the step limit
+  // The same on the v faces of a 3D grid (kg = k g).
+  static PetscErrorCode BodyForce3(LesState &s, double kg, double ra, Vec Vs) {
+    const PetscScalar ***rho;
+    PetscScalar ***vs;
+    PetscFunctionBeginUser;
+    PetscCall(DMDAVecGetArrayRead(s.g.da, s.RHOl, &rho));
+    PetscCall(DMDAVecGetArray(s.g.da, Vs, &vs));
+    for (PetscInt k = s.g.zs; k < s.g.zs + s.g.zm; ++k)
+      for (PetscInt j = s.g.ys; j < s.g.ys + s.g.ym; ++j)
+        for (PetscInt i = s.g.xs; i < s.g.xs + s.g.xm; ++i)
+          if (!VFixed(s.g, j)) vs[k][j][i] -= kg * (1 - ra / (0.5 * (rho[k][j][i] + rho[k][j - 1][i])));
+    PetscCall(DMDAVecRestoreArray(s.g.da, Vs, &vs));
+    PetscCall(DMDAVecRestoreArrayRead(s.g.da, s.RHOl, &rho));
+    PetscFunctionReturn(PETSC_SUCCESS);
+  }
 };
 
 } // namespace

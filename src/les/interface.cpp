@@ -19,7 +19,11 @@ public:
     PetscFunctionBeginUser;
     PetscCall(PetscLogEventBegin(ev_, 0, 0, 0, 0));
     PetscCall(VecCopy(F, Fnew));
-    PetscCall(VofAdvect(s.g, Fnew, Fl, W, s.Ul, s.Vl, dt, s.parity, (VofNormal)s.vof_normal, &clip));
+    if (s.g.dim == 3) {
+      const Vec Xl[3] = {s.Ul, s.Vl, s.Wl};
+      PetscCall(VofAdvect3(s.g, Fnew, Fl, W, Xl, dt, s.parity, &clip));
+    } else
+      PetscCall(VofAdvect(s.g, Fnew, Fl, W, s.Ul, s.Vl, dt, s.parity, (VofNormal)s.vof_normal, &clip));
     PetscCall(PetscLogEventEnd(ev_, 0, 0, 0, 0));
     PetscFunctionReturn(PETSC_SUCCESS);
   }

@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <vector>
 
 namespace dcflow {
 
@@ -213,7 +214,7 @@ PetscErrorCode LesMethod::SetFromOptions() {
       &viscosity_mean_set_));
   PetscOptionsEnd();
   DcCheckInput(resolution_ >= 1, "option -les_resolution: %d must be >= 1", (int)resolution_);
-  DcCheckInput((!nx_set_ || nx_ >= 4) && (!ny_set_ || ny_ >= 4),
+  DcCheckInput((!nx_set_ || nx_ >= 1) && (!ny_set_ || ny_ >= 1),
                "options -les_nx %d, -les_ny %d: need at least 4 cells each way", (int)nx_, (int)ny_);
   DcCheckInput(!nx_set_ || !ny_set_ || nx_ * (double)ny_ <= 1e9,
                "options -les_nx %d, -les_ny %d: more than 1e9 cells", (int)nx_, (int)ny_);
@@ -239,13 +240,15 @@ PetscErrorCode LesMethod::SetUp(const Scene &scene) {
                  "option -bc_%s %s: method les provides wall, slip and outflow (an open free surface is the "
                  "interface with a light ambient fluid, e.g. air)",
                  SideName(k), BcName(scene.bc[k]));
-  if (scene.ThreeD()) { // what runs in 3D so far: one fluid, with viscosity (docs/design.md)
+  if (scene.ThreeD()) { // what runs in 3D so far (docs/design.md)
     for (const auto &e : scene.effects.Names())
-      DcCheckInput(e == "viscosity",
-                   "option -effects %s: effect %s of method les runs 2D scenes so far (in 3D: viscosity)",
+      DcCheckInput(e == "viscosity" || e == "gravity" || e == "interface",
+                   "option -effects %s: effect %s of method les runs 2D scenes so far (in 3D: gravity, "
+                   "viscosity, interface)",
                    scene.effects.Joined().c_str(), e.c_str());
-    DcCheckInput(sgs_ == 0, "option -les_sgs %s: the sub-grid models of method les run 2D scenes so far",
-                 sgs_names[sgs_]);
+    DcCheckInput(s_.vof_normal == 0 || !scene.effects.Has("interface"),
+                 "option -les_vof_normal %s: the 3D interface has Youngs' normal so far",
+                 normal_names[s_.vof_normal]);
     DcCheckInput(viscous_ == 0, "option -les_viscous implicit: method les has it in 2D scenes so far");
     for (int k = 0; k < 6; ++k)
       DcCheckInput(scene.bc[k] != Bc::Outflow,
@@ -277,6 +280,14 @@ PetscErrorCode LesMethod::SetUp(const Scene &scene) {
                "option -les_viscous implicit: needs effect viscosity in -effects (-effects %s)",
                scene.effects.Joined().c_str());
   Cells(scene, &nx_, &ny_, &nz_);
+  // At least 4 cells across, or 1 along a periodic direction of a 3D grid (a 2D flow in a 3D grid's plane).
+  const PetscInt ncells[2] = {nx_, ny_};
+  for (int d = 0; d < 2; ++d)
+    DcCheckInput(
+        ncells[d] >= 4 || (scene.ThreeD() && scene.bc[2 * d] == Bc::Periodic && ncells[d] >= 1),
+        "options -les_nx %d, -les_ny %d: need at least 4 cells each way (1 along a periodic direction "
+        "of a 3D scene)",
+        (int)nx_, (int)ny_);
   DcCheckInput(nx_ * (double)ny_ * nz_ <= 1e9,
                "options -les_nx %d, -les_ny %d, -les_nz %d (-les_resolution %d): more than 1e9 cells",
                (int)nx_, (int)ny_, (int)nz_, (int)resolution_);
@@ -585,7 +596,11 @@ PetscErrorCode LesMethod::Step(PetscReal t, PetscReal dt, StepResult *res) {
   // 2. Properties at t^{n+1}.
   PetscCall(Properties(phase_ ? phase_->Fnew : nullptr));
   // 3. Explicit terms at t^n; the sub-grid model adds rho nu_t to the viscosity first.
-  PetscCall(sgsm_.Apply(s_.g, s_.Ul, s_.Vl, s_.RHOl, s_.MUl));
+  if (nc == 3) {
+    const Vec Xl[3] = {s_.Ul, s_.Vl, s_.Wl};
+    PetscCall(sgsm_.Apply3(s_.g, Xl, s_.RHOl, s_.MUl));
+  } else
+    PetscCall(sgsm_.Apply(s_.g, s_.Ul, s_.Vl, s_.RHOl, s_.MUl));
   PetscCall(PetscLogEventBegin(ev_conv_, 0, 0, 0, 0));
   if (nc == 3) {
     const Vec Xl[3] = {s_.Ul, s_.Vl, s_.Wl};
@@ -780,15 +795,36 @@ PetscErrorCode LesMethod::Diagnose(Diagnostics *d) {
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
-// 3D, one fluid so far: the kinetic energy, the largest divergence, speed and pressure.
+// The front of a row of n cells of width h from x0 with fractions f: the largest x where f crosses 1/2 going
+// right, interpolated between cell centres (the cell after the row is *next; at the domain's end, next =
+// nullptr, a dense last cell puts the front at the end); -1 without a dense cell.
+double RowFront(const PetscScalar *f, PetscInt n, double h, double x0, const PetscScalar *next) {
+  double x = -1;
+  for (PetscInt i = 0; i < n; ++i)
+    if (f[i] > 0.5) {
+      const double fr = i + 1 < n ? f[i + 1] : next ? *next : f[i], xc = x0 + (i + 0.5) * h;
+      x = PetscMax(x, fr < 0.5 ? xc + h * (f[i] - 0.5) / (f[i] - fr) : i + 1 == n && !next ? x0 + n * h : xc);
+    }
+  return x;
+}
+
+// 3D: the kinetic energy, the largest divergence, speed and pressure; with a dense fluid its mass, the
+// bounds of f, the front of the spanwise (z) average of the bottom row (front_x, what the 2D figures compare
+// with) and the farthest lobe tip (nose_x: the foremost crossing over every row of cells along x).
 PetscErrorCode LesMethod::Diagnose3(Diagnostics *d) {
-  const PetscScalar *x[3], *rho;
+  const PetscScalar *x[3], *rho, *f = nullptr;
   PetscFunctionBeginUser;
   const LesGrid &g = s_.g;
   PetscCall(Ghosts(Committed()));
   PetscCall(Properties(phase_ ? phase_->F : nullptr));
   PetscReal pmax;
   PetscCall(VecMax(s_.P, NULL, &pmax));
+  Vec Fl = nullptr;
+  if (phase_) {
+    PetscCall(DMGetLocalVector(g.da, &Fl));
+    PetscCall(g.FillScalarGhosts(phase_->F, Fl));
+    PetscCall(VecGetArrayRead(Fl, &f));
+  }
   const Vec Xl[3] = {s_.Ul, s_.Vl, s_.Wl};
   for (int c = 0; c < 3; ++c) PetscCall(VecGetArrayRead(Xl[c], &x[c]));
   PetscCall(VecGetArrayRead(s_.RHOl, &rho));
@@ -796,9 +832,10 @@ PetscErrorCode LesMethod::Diagnose3(Diagnostics *d) {
   PetscCall(DMDAGetGhostCorners(g.da, &gxs, &gys, &gzs, &gxm, &gym, NULL));
   const PetscInt st[3] = {1, gxm, gxm * gym};
   const double h[3] = {g.dx, g.dy, g.dz}, vol = g.dx * g.dy * g.dz;
-  double ke = 0, mx[2] = {0, 0}; // ke | div, speed
+  double sum[2] = {0, 0}, mx[5] = {0, 0, -1e300, -1e300, -1}; // ke, mass | div, speed, f_max, -f_min, nose
+  std::vector<double> bottom(phase_ ? g.nx : 0, 0.0);
   for (PetscInt k = g.zs; k < g.zs + g.zm; ++k)
-    for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
+    for (PetscInt j = g.ys; j < g.ys + g.ym; ++j) {
       for (PetscInt i = g.xs; i < g.xs + g.xm; ++i) {
         const PetscInt p = (i - gxs) + (j - gys) * st[1] + (k - gzs) * st[2];
         double u2 = 0, div = 0;
@@ -807,18 +844,49 @@ PetscErrorCode LesMethod::Diagnose3(Diagnostics *d) {
           u2 += uc * uc;
           div += (x[c][p + st[c]] - x[c][p]) / h[c];
         }
-        ke += 0.5 * rho[p] * u2 * vol;
+        sum[0] += 0.5 * rho[p] * u2 * vol;
         mx[0] = PetscMax(mx[0], std::fabs(div));
         mx[1] = PetscMax(mx[1], std::sqrt(u2));
+        if (f) {
+          sum[1] += f[p] * s_.scene->dense.rho * vol;
+          mx[2] = PetscMax(mx[2], f[p]), mx[3] = PetscMax(mx[3], -f[p]);
+          if (j == 0) bottom[i] += f[p] / g.nz;
+        }
       }
+      if (f) { // this rank's part of the row, the next rank's first cell (a ghost) after it
+        const PetscInt p0 = (g.xs - gxs) + (j - gys) * st[1] + (k - gzs) * st[2];
+        const PetscScalar *next = g.xs + g.xm < g.nx ? &f[p0 + g.xm] : nullptr; // as the 2D front: no wrap
+        mx[4] = PetscMax(mx[4], RowFront(&f[p0], g.xm, g.dx, g.xs * g.dx, next));
+      }
+    }
   PetscCall(VecRestoreArrayRead(s_.RHOl, &rho));
   for (int c = 0; c < 3; ++c) PetscCall(VecRestoreArrayRead(Xl[c], &x[c]));
-  double gke, gmx[2];
-  PetscCallMPI(MPI_Allreduce(&ke, &gke, 1, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD));
-  PetscCallMPI(MPI_Allreduce(mx, gmx, 2, MPI_DOUBLE, MPI_MAX, PETSC_COMM_WORLD));
-  d->mass_dense = 0, d->kinetic_energy = gke, d->front_x = 0, d->nose_x = 0;
-  d->extra = {{"f_min", 0.0}, {"f_max", 0.0}, {"u_max", gmx[1]}, {"p_max", pmax}, {"div_max", gmx[0]}};
+  if (f) {
+    PetscCall(VecRestoreArrayRead(Fl, &f));
+    PetscCall(DMRestoreLocalVector(g.da, &Fl));
+  }
+  double gsum[2], gmx[5];
+  PetscCallMPI(MPI_Allreduce(sum, gsum, 2, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD));
+  PetscCallMPI(MPI_Allreduce(mx, gmx, 5, MPI_DOUBLE, MPI_MAX, PETSC_COMM_WORLD));
+  double front = 0;
+  if (phase_) {
+    PetscCallMPI(
+        MPI_Allreduce(MPI_IN_PLACE, bottom.data(), (int)g.nx, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD));
+    front = PetscMax(RowFront(bottom.data(), g.nx, g.dx, 0, nullptr), 0.0);
+  }
+  d->mass_dense = gsum[1], d->kinetic_energy = gsum[0], d->front_x = front;
+  d->nose_x = phase_ ? PetscMax(gmx[4], 0.0) : 0.0;
+  d->extra = {{"f_min", phase_ ? -gmx[3] : 0.0},
+              {"f_max", phase_ ? gmx[2] : 0.0},
+              {"u_max", gmx[1]},
+              {"p_max", pmax},
+              {"div_max", gmx[0]}};
+  if (phase_) d->extra.emplace_back("f_clip", phase_->clip);
   d->extra.emplace_back("ppe_pc_rebuilt", ppe_.Rebuilt() ? 1.0 : 0.0);
+  if (sgsm_.Model() != SgsModel::None) {
+    d->extra.emplace_back("nut_ratio_max", sgsm_.NutRatioMax());
+    d->extra.emplace_back("sgs_coef_mean", sgsm_.CoefMean());
+  }
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

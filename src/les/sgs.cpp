@@ -33,6 +33,27 @@ enum W {
   NUT,
   NW
 };
+// 3D: the cell-centred velocity, the strain (11, 22, 33, 12, 13, 23), |S|, nu_t (Smagorinsky: these), then
+// the dynamic model's: the filtered velocity and strain, |hat S|, a product and its filtered value, the
+// diagonal L and M, L M and M M and their averages.
+enum W3 {
+  UC3 = 0,
+  S3 = 3,
+  SMAG3 = 9,
+  NUT3 = 10,
+  HU3 = 11,
+  HS3 = 14,
+  HSM3 = 20,
+  T3 = 21,
+  HT3 = 22,
+  LD3 = 23,
+  MD3 = 26,
+  LM3 = 29,
+  MM3 = 30,
+  ALM3 = 31,
+  AMM3 = 32,
+  NW3 = 33
+};
 
 PetscErrorCode Sgs::SetFromOptions(SgsModel model) {
   PetscBool help;
@@ -62,12 +83,18 @@ PetscErrorCode Sgs::SetUp(const LesGrid &g, const Scene &s) {
   if (model_ == SgsModel::None) PetscFunctionReturn(PETSC_SUCCESS);
   scene_ = &s;
   PetscCall(LogEvent("SGSModel", &ev_));
-  const double dzz = dz > 0 ? dz : g.dx;
+  DcCheckInput(g.dim == 2 || dz == 0,
+               "option -les_sgs_dz %.6g: a 3D grid has its own cell depth (-domain_lz / -les_nz)",
+               (double)dz);
+  const double dzz = g.dim == 3 ? g.dz : dz > 0 ? dz : g.dx;
   delta_ = std::cbrt(g.dx * g.dy * dzz);
   nu_ = PetscMax(s.dense.nu, s.ambient.nu);
-  w_.assign(NW, nullptr);
-  for (int k = 0; k < NW; ++k)
-    if (model_ == SgsModel::Dynamic || k <= SMAG || k == NUT) PetscCall(DMCreateGlobalVector(g.da, &w_[k]));
+  lilly_z_ = g.dim == 3 && g.periodic[2];
+  const int nw = g.dim == 3 ? (int)NW3 : (int)NW;
+  w_.assign(nw, nullptr);
+  for (int k = 0; k < nw; ++k)
+    if (model_ == SgsModel::Dynamic || (g.dim == 2 ? k <= SMAG || k == NUT : k <= NUT3))
+      PetscCall(DMCreateGlobalVector(g.da, &w_[k]));
   PetscCall(DMCreateLocalVector(g.da, &wl_));
   PetscCall(DMCreateLocalVector(g.da, &nutl_));
   PetscFunctionReturn(PETSC_SUCCESS);
@@ -262,6 +289,295 @@ PetscErrorCode Sgs::Apply(const LesGrid &g, Vec Ul, Vec Vl, Vec RHOl, Vec MUl) {
   PetscCall(DMDAVecRestoreArrayRead(g.da, RHOl, &rho));
   PetscCall(DMDAVecRestoreArrayRead(g.da, nutl_, &nt));
   PetscCall(PetscLogEventEnd(ev_, 0, 0, 0, 0));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+namespace {
+// The strain components' directions (a, b), in the order of S3.
+const int kPair[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+
+// The ghost corners and strides of the 3D local vectors (flat access, x fastest).
+struct Flat3 {
+  PetscInt gxs, gys, gzs, gxm, gym, gzm, st[3];
+  explicit Flat3(const LesGrid &g) {
+    (void)DMDAGetGhostCorners(g.da, &gxs, &gys, &gzs, &gxm, &gym, &gzm);
+    st[0] = 1, st[1] = gxm, st[2] = gxm * gym;
+  }
+  PetscInt At(PetscInt i, PetscInt j, PetscInt k) const {
+    return (i - gxs) + (j - gys) * st[1] + (k - gzs) * st[2];
+  }
+};
+
+// f(i, j, k, n) over the owned cells, n the cell's index in a global (owned, x fastest) array.
+template <class F> void ForOwned3(const LesGrid &g, F f) {
+  PetscInt n = 0;
+  for (PetscInt k = g.zs; k < g.zs + g.zm; ++k)
+    for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
+      for (PetscInt i = g.xs; i < g.xs + g.xm; ++i) f(i, j, k, n++);
+}
+} // namespace
+
+// The test filter in 3D: (1/4, 1/2, 1/4) along each direction, 27 points.
+PetscErrorCode Sgs::Filter3(const LesGrid &g, Vec in, Vec out) {
+  const PetscScalar *a;
+  PetscScalar *o;
+  PetscFunctionBeginUser;
+  PetscCall(g.FillScalarGhosts(in, wl_));
+  const Flat3 l(g);
+  PetscCall(VecGetArrayRead(wl_, &a));
+  PetscCall(VecGetArray(out, &o));
+  static const double w[3] = {0.25, 0.5, 0.25};
+  ForOwned3(g, [&](PetscInt i, PetscInt j, PetscInt k, PetscInt n) {
+    const PetscInt p = l.At(i, j, k);
+    double s = 0;
+    for (int r = -1; r <= 1; ++r)
+      for (int q = -1; q <= 1; ++q)
+        for (int m = -1; m <= 1; ++m)
+          s += w[m + 1] * w[q + 1] * w[r + 1] * a[p + m + q * l.st[1] + r * l.st[2]];
+    o[n] = s;
+  });
+  PetscCall(VecRestoreArray(out, &o));
+  PetscCall(VecRestoreArrayRead(wl_, &a));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// Lilly's average along the homogeneous z: each (i, j) line's mean replaces its values (a sum over the
+// ranks of an nx x ny array).
+PetscErrorCode Sgs::AverageZ(const LesGrid &g, Vec a) {
+  PetscScalar *x;
+  PetscFunctionBeginUser;
+  std::vector<double> loc((size_t)g.nx * g.ny, 0.0), sum(loc.size());
+  PetscCall(VecGetArray(a, &x));
+  ForOwned3(g, [&](PetscInt i, PetscInt j, PetscInt, PetscInt n) { loc[(size_t)j * g.nx + i] += x[n]; });
+  PetscCallMPI(MPI_Allreduce(loc.data(), sum.data(), (int)loc.size(), MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD));
+  ForOwned3(g,
+            [&](PetscInt i, PetscInt j, PetscInt, PetscInt n) { x[n] = sum[(size_t)j * g.nx + i] / g.nz; });
+  PetscCall(VecRestoreArray(a, &x));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// Friction velocity u_tau = sqrt(nu |u_t| / (h/2)) of each wall cell, |u_t| its tangential speed. Layout:
+// [bottom, top: nx nz each | left, right: ny nz | front, back: nx ny], summed over the ranks.
+PetscErrorCode Sgs::WallShear3(const LesGrid &g, const Vec Xl[3], std::vector<double> *ut) {
+  const PetscScalar *x[3];
+  PetscFunctionBeginUser;
+  const size_t nxz = (size_t)g.nx * g.nz, nyz = (size_t)g.ny * g.nz, nxy = (size_t)g.nx * g.ny;
+  std::vector<double> loc(2 * (nxz + nyz + nxy), 0.0);
+  ut->assign(loc.size(), 0.0);
+  const Flat3 l(g);
+  for (int c = 0; c < 3; ++c) PetscCall(VecGetArrayRead(Xl[c], &x[c]));
+  const size_t base[6] = {2 * nxz + 0, 2 * nxz + nyz, 0, nxz, 2 * (nxz + nyz), 2 * (nxz + nyz) + nxy};
+  const PetscInt n[3] = {g.nx, g.ny, g.nz};
+  const double h[3] = {g.dx, g.dy, g.dz};
+  ForOwned3(g, [&](PetscInt i, PetscInt j, PetscInt k, PetscInt) {
+    const PetscInt p = l.At(i, j, k), at[3] = {i, j, k};
+    double uc[3];
+    for (int c = 0; c < 3; ++c) uc[c] = 0.5 * (x[c][p] + x[c][p + l.st[c]]);
+    for (int side = 0; side < 6; ++side) {
+      const int d = side / 2; // the wall's normal direction
+      if (g.bc[side] != Bc::Wall || at[d] != (side % 2 ? n[d] - 1 : 0)) continue;
+      double t2 = 0;
+      for (int c = 0; c < 3; ++c)
+        if (c != d) t2 += uc[c] * uc[c];
+      // The wall cell's place in its side's array: the two directions other than d, x or y first.
+      const int e0 = d == 0 ? 1 : 0, e1 = d == 2 ? 1 : 2;
+      loc[base[side] + (size_t)at[e1] * n[e0] + at[e0]] = std::sqrt(nu_ * std::sqrt(t2) / (0.5 * h[d]));
+    }
+  });
+  for (int c = 0; c < 3; ++c) PetscCall(VecRestoreArrayRead(Xl[c], &x[c]));
+  PetscCallMPI(MPI_Allreduce(loc.data(), ut->data(), (int)loc.size(), MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscErrorCode Sgs::Apply3(const LesGrid &g, const Vec Xl[3], Vec RHOl, Vec MUl) {
+  const PetscScalar *x[3];
+  PetscScalar *f[NW3];
+  PetscFunctionBeginUser;
+  if (model_ == SgsModel::None) PetscFunctionReturn(PETSC_SUCCESS);
+  PetscCall(PetscLogEventBegin(ev_, 0, 0, 0, 0));
+  // 1. The cell-centred velocity and the resolved strain. S_aa from the faces either side; S_ab (a != b) the
+  // mean of the four edges around the cell's centre in the (a, b) plane, as the 2D code's corners.
+  const Flat3 l(g);
+  const double h[3] = {g.dx, g.dy, g.dz};
+  const bool o4 = fourth_order;
+  // The staggered derivative of x_c along d between q - s_d and q (a_m, a2 the outer neighbours).
+  auto dd = [&](const PetscScalar *a, PetscInt q, PetscInt sd, double hd) {
+    return o4 ? (27 * (a[q] - a[q - sd]) - (a[q + sd] - a[q - 2 * sd])) / (24 * hd) : (a[q] - a[q - sd]) / hd;
+  };
+  for (int c = 0; c < 3; ++c) PetscCall(VecGetArrayRead(Xl[c], &x[c]));
+  for (int k = 0; k <= SMAG3; ++k) PetscCall(VecGetArray(w_[k], &f[k]));
+  ForOwned3(g, [&](PetscInt i, PetscInt j, PetscInt k, PetscInt n) {
+    const PetscInt p = l.At(i, j, k);
+    double ss = 0;
+    for (int c = 0; c < 3; ++c) f[UC3 + c][n] = 0.5 * (x[c][p] + x[c][p + l.st[c]]);
+    for (int m = 0; m < 6; ++m) {
+      const int a = kPair[m][0], b = kPair[m][1];
+      const PetscInt sa = l.st[a], sb = l.st[b];
+      double sab;
+      if (a == b)
+        sab = dd(x[a], p + sa, sa, h[a]);
+      else {
+        auto edge = [&](PetscInt q) { return dd(x[a], q, sb, h[b]) + dd(x[b], q, sa, h[a]); };
+        sab = 0.125 * (edge(p) + edge(p + sa) + edge(p + sb) + edge(p + sa + sb));
+      }
+      f[S3 + m][n] = sab;
+      ss += (a == b ? 1 : 2) * sab * sab;
+    }
+    f[SMAG3][n] = std::sqrt(2 * ss);
+  });
+  for (int k = 0; k <= SMAG3; ++k) PetscCall(VecRestoreArray(w_[k], &f[k]));
+  for (int c = 0; c < 3; ++c) PetscCall(VecRestoreArrayRead(Xl[c], &x[c]));
+  // 2. The dynamic model's <L M> and <M M>: the filtered velocity and strain, then each pair (a, b) of L_ab =
+  // hat(u_a u_b) - hat u_a hat u_b and M_ab = Delta^2 (hat(|S| S_ab) - alpha^2 |hat S| hat S_ab), the
+  // diagonal ones kept for their trace-free parts.
+  if (model_ == SgsModel::Dynamic) {
+    for (int c = 0; c < 3; ++c) PetscCall(Filter3(g, w_[UC3 + c], w_[HU3 + c]));
+    for (int m = 0; m < 6; ++m) PetscCall(Filter3(g, w_[S3 + m], w_[HS3 + m]));
+    PetscCall(VecSet(w_[LM3], 0));
+    PetscCall(VecSet(w_[MM3], 0));
+    const double d2 = delta_ * delta_, a2 = 4.0;
+    for (int k = HS3; k < HS3 + 6; ++k) PetscCall(VecGetArray(w_[k], &f[k]));
+    PetscCall(VecGetArray(w_[HSM3], &f[HSM3]));
+    ForOwned3(g, [&](PetscInt, PetscInt, PetscInt, PetscInt n) {
+      double ss = 0;
+      for (int m = 0; m < 6; ++m) ss += (m < 3 ? 1 : 2) * f[HS3 + m][n] * f[HS3 + m][n];
+      f[HSM3][n] = std::sqrt(2 * ss);
+    });
+    for (int m = 0; m < 6; ++m) {
+      const int a = kPair[m][0], b = kPair[m][1];
+      // L_ab: the product of the cell velocities filtered, less the product of the filtered ones.
+      PetscCall(VecPointwiseMult(w_[T3], w_[UC3 + a], w_[UC3 + b]));
+      PetscCall(Filter3(g, w_[T3], w_[HT3]));
+      Vec L = m < 3 ? w_[LD3 + m] : w_[T3], M = m < 3 ? w_[MD3 + m] : w_[HT3];
+      // With L in T3 (off-diagonal), the filtered product goes first: hat(u_a u_b) - hat u_a hat u_b.
+      PetscCall(VecCopy(w_[HT3], L));
+      {
+        PetscScalar *lv, *ha, *hb;
+        PetscCall(VecGetArray(L, &lv));
+        PetscCall(VecGetArray(w_[HU3 + a], &ha));
+        PetscCall(VecGetArray(w_[HU3 + b], &hb));
+        ForOwned3(g, [&](PetscInt, PetscInt, PetscInt, PetscInt n) { lv[n] -= ha[n] * hb[n]; });
+        PetscCall(VecRestoreArray(w_[HU3 + b], &hb));
+        PetscCall(VecRestoreArray(w_[HU3 + a], &ha));
+        PetscCall(VecRestoreArray(L, &lv));
+      }
+      // M_ab: |S| S_ab filtered (into HT3 by way of a work vector: M may be HT3 itself).
+      Vec P;
+      PetscCall(DMGetGlobalVector(g.da, &P));
+      PetscCall(VecPointwiseMult(P, w_[SMAG3], w_[S3 + m]));
+      PetscCall(Filter3(g, P, M));
+      PetscCall(DMRestoreGlobalVector(g.da, &P));
+      {
+        PetscScalar *mv, *lv, *lm, *mm;
+        PetscCall(VecGetArray(M, &mv));
+        PetscCall(VecGetArray(L, &lv));
+        PetscCall(VecGetArray(w_[LM3], &lm));
+        PetscCall(VecGetArray(w_[MM3], &mm));
+        ForOwned3(g, [&](PetscInt, PetscInt, PetscInt, PetscInt n) {
+          mv[n] = d2 * (mv[n] - a2 * f[HSM3][n] * f[HS3 + m][n]);
+          if (m >= 3) lm[n] += 2 * lv[n] * mv[n], mm[n] += 2 * mv[n] * mv[n];
+        });
+        PetscCall(VecRestoreArray(w_[MM3], &mm));
+        PetscCall(VecRestoreArray(w_[LM3], &lm));
+        PetscCall(VecRestoreArray(L, &lv));
+        PetscCall(VecRestoreArray(M, &mv));
+      }
+    }
+    PetscCall(VecRestoreArray(w_[HSM3], &f[HSM3]));
+    for (int k = HS3; k < HS3 + 6; ++k) PetscCall(VecRestoreArray(w_[k], &f[k]));
+    // The diagonal's trace-free parts: the isotropic part of L is absorbed in the pressure.
+    for (int k : {+LD3, LD3 + 1, LD3 + 2, +MD3, MD3 + 1, MD3 + 2, +LM3, +MM3})
+      PetscCall(VecGetArray(w_[k], &f[k]));
+    ForOwned3(g, [&](PetscInt, PetscInt, PetscInt, PetscInt n) {
+      const double lt = (f[LD3][n] + f[LD3 + 1][n] + f[LD3 + 2][n]) / 3,
+                   mt = (f[MD3][n] + f[MD3 + 1][n] + f[MD3 + 2][n]) / 3;
+      for (int a = 0; a < 3; ++a) {
+        const double L = f[LD3 + a][n] - lt, M = f[MD3 + a][n] - mt;
+        f[LM3][n] += L * M, f[MM3][n] += M * M;
+      }
+    });
+    for (int k : {+LD3, LD3 + 1, LD3 + 2, +MD3, MD3 + 1, MD3 + 2, +LM3, +MM3})
+      PetscCall(VecRestoreArray(w_[k], &f[k]));
+    if (lilly_z_) {
+      PetscCall(VecCopy(w_[LM3], w_[ALM3]));
+      PetscCall(VecCopy(w_[MM3], w_[AMM3]));
+      PetscCall(AverageZ(g, w_[ALM3]));
+      PetscCall(AverageZ(g, w_[AMM3]));
+    } else {
+      PetscCall(Filter3(g, w_[LM3], w_[ALM3]));
+      PetscCall(Filter3(g, w_[MM3], w_[AMM3]));
+    }
+  }
+  PetscCall(Viscosity3(g, Xl, RHOl, MUl));
+  PetscCall(PetscLogEventEnd(ev_, 0, 0, 0, 0));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// nu_t = c Delta^2 |S| with c = (C_s D)^2 (Smagorinsky) or <LM> / (2 <MM>) D^2 (dynamic), clipped so that
+// nu + nu_t >= 0; then mu += rho nu_t on the ghosted cells.
+PetscErrorCode Sgs::Viscosity3(const LesGrid &g, const Vec Xl[3], Vec RHOl, Vec MUl) {
+  PetscScalar *smag, *nut, *alm = nullptr, *amm = nullptr;
+  PetscFunctionBeginUser;
+  std::vector<double> ut;
+  if (van_driest) PetscCall(WallShear3(g, Xl, &ut));
+  const size_t nxz = (size_t)g.nx * g.nz, nyz = (size_t)g.ny * g.nz, nxy = (size_t)g.nx * g.ny;
+  const size_t base[6] = {2 * nxz + 0, 2 * nxz + nyz, 0, nxz, 2 * (nxz + nyz), 2 * (nxz + nyz) + nxy};
+  const PetscInt nn[3] = {g.nx, g.ny, g.nz};
+  const double len[3] = {g.lx, g.ly, g.lz};
+  PetscCall(VecGetArray(w_[SMAG3], &smag));
+  PetscCall(VecGetArray(w_[NUT3], &nut));
+  if (model_ == SgsModel::Dynamic) {
+    PetscCall(VecGetArray(w_[ALM3], &alm));
+    PetscCall(VecGetArray(w_[AMM3], &amm));
+  }
+  double loc[2] = {0, 0}, glob[2];
+  ForOwned3(g, [&](PetscInt i, PetscInt j, PetscInt k, PetscInt n) {
+    double damp = 1;
+    if (van_driest) {
+      const PetscInt at[3] = {i, j, k};
+      const double xc[3] = {g.Xc(i), g.Yc(j), g.Zc(k)};
+      double d = 1e300, utau = 0;
+      for (int side = 0; side < 6; ++side) {
+        const int dir = side / 2, e0 = dir == 0 ? 1 : 0, e1 = dir == 2 ? 1 : 2;
+        const double dist = side % 2 ? len[dir] - xc[dir] : xc[dir];
+        if (g.bc[side] == Bc::Wall && dist < d)
+          d = dist, utau = ut[base[side] + (size_t)at[e1] * nn[e0] + at[e0]];
+      }
+      if (d < 1e300 && nu_ > 0) damp = 1 - std::exp(-d * utau / nu_ / aplus);
+    }
+    const double c = model_ == SgsModel::Smagorinsky ? cs * cs * damp * damp
+                     : amm[n] > 1e-300               ? 0.5 * alm[n] / amm[n] * damp * damp
+                                                     : 0.0;
+    double v = c * delta_ * delta_ * smag[n];
+    if (v < -nu_) v = -nu_; // total viscosity stays >= 0
+    nut[n] = v;
+    loc[0] = PetscMax(loc[0], v);
+    loc[1] += c;
+  });
+  if (model_ == SgsModel::Dynamic) {
+    PetscCall(VecRestoreArray(w_[AMM3], &amm));
+    PetscCall(VecRestoreArray(w_[ALM3], &alm));
+  }
+  PetscCall(VecRestoreArray(w_[NUT3], &nut));
+  PetscCall(VecRestoreArray(w_[SMAG3], &smag));
+  PetscCallMPI(MPI_Allreduce(&loc[0], &glob[0], 1, MPI_DOUBLE, MPI_MAX, PETSC_COMM_WORLD));
+  PetscCallMPI(MPI_Allreduce(&loc[1], &glob[1], 1, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD));
+  nut_max_ = glob[0];
+  nut_ratio_max_ = nu_ > 0 ? glob[0] / nu_ : 0;
+  coef_mean_ = glob[1] / ((double)g.nx * g.ny * g.nz);
+  // mu += rho nu_t on the ghosted cells (the three local vectors share their layout).
+  PetscCall(g.FillScalarGhosts(w_[NUT3], nutl_));
+  const PetscScalar *nt, *rho;
+  PetscScalar *mu;
+  PetscInt m;
+  PetscCall(VecGetLocalSize(MUl, &m));
+  PetscCall(VecGetArrayRead(nutl_, &nt));
+  PetscCall(VecGetArrayRead(RHOl, &rho));
+  PetscCall(VecGetArray(MUl, &mu));
+  for (PetscInt q = 0; q < m; ++q) mu[q] = PetscMax(mu[q] + rho[q] * nt[q], 0.0);
+  PetscCall(VecRestoreArray(MUl, &mu));
+  PetscCall(VecRestoreArrayRead(RHOl, &rho));
+  PetscCall(VecRestoreArrayRead(nutl_, &nt));
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 

@@ -9,6 +9,10 @@
 // with a top-hat test filter of twice the grid filter (alpha = 2; weights 1/4, 1/2, 1/4 each way) and <.> the
 // same filter applied to the numerator and denominator (no homogeneous direction in a lock exchange).
 // Negative coefficients (backscatter) are kept but the total viscosity is clipped at zero: nu + nu_t >= 0.
+// In 3D (Apply3): the same with the nine-component strain, Delta = (dx dy dz)^(1/3), a 27-point test filter,
+// and Lilly's (1992) averaging of <L M> and <M M> along z, the homogeneous direction, when the front and back
+// sides are periodic (a spanwise-periodic lock exchange), the test filter's local average otherwise; Van
+// Driest damping by the nearest no-slip wall of six.
 // The model adds rho nu_t to the cell viscosity used by the viscous stress (momentum.hpp). "none" allocates
 // nothing.
 #pragma once
@@ -27,6 +31,8 @@ public:
   // MUl (ghosted) holds the molecular viscosity on entry and mu + rho nu_t on exit; Ul, Vl ghosted
   // velocities.
   PetscErrorCode Apply(const LesGrid &g, Vec Ul, Vec Vl, Vec RHOl, Vec MUl);
+  // The same on a 3D grid, Xl = the ghosted u, v, w.
+  PetscErrorCode Apply3(const LesGrid &g, const Vec Xl[3], Vec RHOl, Vec MUl);
   SgsModel Model() const { return model_; }
   PetscReal NutRatioMax() const { return nut_ratio_max_; } // max nu_t / nu over the cells, last Apply
   PetscReal NutMax() const { return nut_max_; }
@@ -49,6 +55,13 @@ private:
   Vec nutl_ = nullptr; // ghosted nu_t
   PetscErrorCode Filter(const LesGrid &g, Vec in, Vec out);
   PetscErrorCode WallShear(const LesGrid &g, Vec Ul, Vec Vl, std::vector<double> *ut);
+  // 3D: the test filter, the friction velocity of each wall cell of the six sides, the z-line average, and
+  // the coefficient, nu_t and mu of the cells from |S| (in w_) and, with the dynamic model, <LM> and <MM>.
+  PetscErrorCode Filter3(const LesGrid &g, Vec in, Vec out);
+  PetscErrorCode WallShear3(const LesGrid &g, const Vec Xl[3], std::vector<double> *ut);
+  PetscErrorCode AverageZ(const LesGrid &g, Vec a);
+  PetscErrorCode Viscosity3(const LesGrid &g, const Vec Xl[3], Vec RHOl, Vec MUl);
+  bool lilly_z_ = false;
 };
 
 } // namespace dcflow

@@ -175,4 +175,114 @@ PetscReal VofSample(const LesGrid &g, const Scene &s, PetscInt i, PetscInt j, in
   return (PetscReal)in / ((double)n * n);
 }
 
+namespace {
+
+// Youngs' normal of the 3D cell at flat index p (strides st), pointing out of the fluid, in cell units,
+// |m|_1 = 1: -grad f by central differences over the 3x3x3 block, weights (1, 2, 1) across.
+void Youngs3(const PetscScalar *f, PetscInt p, const PetscInt st[3], double *m) {
+  static const double w[3] = {1, 2, 1};
+  double s = 0;
+  for (int d = 0; d < 3; ++d) {
+    const int e = (d + 1) % 3, e2 = (d + 2) % 3;
+    double v = 0;
+    for (int a = -1; a <= 1; ++a)
+      for (int b = -1; b <= 1; ++b) {
+        const PetscInt q = p + a * st[e] + b * st[e2];
+        v += w[a + 1] * w[b + 1] * (f[q - st[d]] - f[q + st[d]]);
+      }
+    m[d] = v + 1e-30;
+    s += std::fabs(m[d]);
+  }
+  for (int d = 0; d < 3; ++d) m[d] /= s;
+}
+
+// Volume (as a fraction of the cell) leaving donor cell p through its high (hi) or low face along dir, within
+// a slab of width w (cell units).
+double SlabVolume3(const PetscScalar *f, PetscInt p, const PetscInt st[3], double w, bool hi, int dir) {
+  const double fc = f[p];
+  if (fc <= kEps) return 0;
+  if (fc >= 1 - kEps) return w;
+  double m[3];
+  Youngs3(f, p, st, m);
+  const double a = plic::Alpha(m, fc);
+  return plic::Slab(m, a, dir, hi ? 1 - w : 0, hi ? 1 : w);
+}
+
+PetscErrorCode Sweep3(const LesGrid &g, Vec F, Vec Fl, Vec C, Vec Vl, PetscReal dt, int dir, double *clip) {
+  const PetscScalar *f, *c, *vel;
+  PetscScalar *fn;
+  PetscInt gxs, gys, gzs, gxm, gym;
+  PetscFunctionBeginUser;
+  PetscCall(g.FillScalarGhosts(F, Fl));
+  PetscCall(DMDAGetGhostCorners(g.da, &gxs, &gys, &gzs, &gxm, &gym, NULL));
+  const PetscInt st[3] = {1, gxm, gxm * gym}, sd = st[dir];
+  PetscCall(VecGetArrayRead(Fl, &f));
+  PetscCall(VecGetArrayRead(Vl, &vel));
+  PetscCall(VecGetArrayRead(C, &c));
+  PetscCall(VecGetArray(F, &fn));
+  const double h = dir == 0 ? g.dx : dir == 1 ? g.dy : g.dz;
+  // Signed volume fraction through the low face of cell q along dir (positive towards +dir).
+  auto flux = [&](PetscInt q) {
+    const double cf = vel[q] * dt / h;
+    if (cf > 0) return SlabVolume3(f, q - sd, st, cf, true, dir);
+    if (cf < 0) return -SlabVolume3(f, q, st, -cf, false, dir);
+    return 0.0;
+  };
+  PetscInt n = 0;
+  for (PetscInt k = g.zs; k < g.zs + g.zm; ++k)
+    for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
+      for (PetscInt i = g.xs; i < g.xs + g.xm; ++i, ++n) {
+        const PetscInt p = (i - gxs) + (j - gys) * st[1] + (k - gzs) * st[2];
+        const double div = (vel[p + sd] - vel[p]) * dt / h;
+        const double fnew = f[p] - (flux(p + sd) - flux(p)) + c[n] * div;
+        *clip = PetscMax(*clip, PetscMax(fnew - 1, -fnew));
+        fn[n] = std::clamp(fnew, 0.0, 1.0);
+      }
+  PetscCall(VecRestoreArray(F, &fn));
+  PetscCall(VecRestoreArrayRead(C, &c));
+  PetscCall(VecRestoreArrayRead(Vl, &vel));
+  PetscCall(VecRestoreArrayRead(Fl, &f));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+} // namespace
+
+PetscErrorCode VofAdvect3(const LesGrid &g, Vec F, Vec Fl, Vec C, const Vec Xl[3], PetscReal dt,
+                          PetscInt parity, PetscReal *clip) {
+  const PetscScalar *f;
+  PetscScalar *c;
+  PetscInt n;
+  PetscFunctionBeginUser;
+  PetscCall(VecGetLocalSize(F, &n));
+  PetscCall(VecGetArrayRead(F, &f));
+  PetscCall(VecGetArray(C, &c));
+  for (PetscInt q = 0; q < n; ++q) c[q] = f[q] > 0.5 ? 1.0 : 0.0;
+  PetscCall(VecRestoreArray(C, &c));
+  PetscCall(VecRestoreArrayRead(F, &f));
+  // Four orders, y (gravity's direction) last on even parities and first on odd ones, as the 2D sweeps
+  // alternate x-y and y-x: a flow in the x-y or the z-y plane of a grid one periodic cell deep across it is
+  // the 2D run (tests/verification/check_les3d.py); x and z take turns first.
+  static const int order[4][3] = {{0, 2, 1}, {1, 2, 0}, {2, 0, 1}, {1, 0, 2}};
+  double cl = 0, gcl;
+  for (int d : order[parity % 4]) PetscCall(Sweep3(g, F, Fl, C, Xl[d], dt, d, &cl));
+  if (clip) {
+    PetscCallMPI(MPI_Allreduce(&cl, &gcl, 1, MPI_DOUBLE, MPI_MAX, PETSC_COMM_WORLD));
+    *clip = gcl;
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+PetscReal VofBoxFraction3(const LesGrid &g, const Scene &s, PetscInt i, PetscInt j, PetscInt k) {
+  auto sample = [&](int n) {
+    long in = 0;
+    for (int c = 0; c < n; ++c)
+      for (int b = 0; b < n; ++b)
+        for (int a = 0; a < n; ++a)
+          in += s.InDense((i + (a + 0.5) / n) * g.dx, (j + (b + 0.5) / n) * g.dy, (k + (c + 0.5) / n) * g.dz);
+    return (PetscReal)in / ((double)n * n * n);
+  };
+  const PetscReal f = sample(16);
+  return !s.dense_circles.empty() && f > 0 && f < 1 ? sample(64) : f;
+}
+
 } // namespace dcflow

@@ -25,8 +25,18 @@ void VofCellNormal(PetscScalar **f, PetscInt i, PetscInt j, VofNormal kind, doub
 PetscErrorCode VofAdvect(const LesGrid &g, Vec F, Vec Fl, Vec C, Vec Ul, Vec Vl, PetscReal dt,
                          PetscInt parity, VofNormal normal = VofNormal::Youngs, PetscReal *clip = nullptr);
 
+// The same on a 3D grid: Youngs' normal from the 3x3x3 block (the (1,2,1) weights in each direction, Youngs
+// 1984), the plane-cube relations of plic.hpp, three split sweeps in an order that cycles with parity (y
+// last, then first), the same fixed indicator for the divergence correction: conservative, and
+// bounded for sweep Courant numbers below 1/2 (Weymouth & Yue 2010, sec. 3, in any dimension). Xl: the
+// ghosted u, v, w.
+PetscErrorCode VofAdvect3(const LesGrid &g, Vec F, Vec Fl, Vec C, const Vec Xl[3], PetscReal dt,
+                          PetscInt parity, PetscReal *clip = nullptr);
+
 // Fraction of cell (i, j) covered by the union of boxes (exact for boxes; used for the initial state).
 PetscReal VofBoxFraction(const LesGrid &g, const Scene &s, PetscInt i, PetscInt j);
 PetscReal VofSample(const LesGrid &g, const Scene &s, PetscInt i, PetscInt j, int n);
+// The same for cell (i, j, k) of a 3D grid (n^3 samples; 64^3 in the cells a curved surface cuts).
+PetscReal VofBoxFraction3(const LesGrid &g, const Scene &s, PetscInt i, PetscInt j, PetscInt k);
 
 } // namespace dcflow

@@ -12,6 +12,20 @@ inline void Report(bool ok, const char *what, const char *file, int line) {
   else if (++failed <= 20)
     std::fprintf(stderr, "FAIL %s:%d: %s\n", file, line, what);
 }
+// The largest, smallest and summed value over the ranks.
+inline double GMax(double a) {
+  double b;
+  MPI_Allreduce(&a, &b, 1, MPI_DOUBLE, MPI_MAX, PETSC_COMM_WORLD);
+  return b;
+}
+inline double GMin(double a) {
+  return -GMax(-a);
+}
+inline double GSum(double a) {
+  double b;
+  MPI_Allreduce(&a, &b, 1, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD);
+  return b;
+}
 inline int Finish() {
   PetscMPIInt rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);

@@ -2,10 +2,12 @@
 // a strip of it) clipped by the half-plane m1 x + m2 y <= a, by Sutherland-Hodgman polygon clipping. And the
 // interface normals of src/les/vof.cpp on straight lines: ELVIRA must return the exact normal wherever the
 // line crosses the 3x3 block as a graph (Pilliod & Puckett 2004, J. Comput. Phys. 199:465, sec. 4), Youngs
-// not.
+// not. The cube's relations (the volume under a plane, its inverse, slabs) against sections integrated in z.
 #include "les/plic.hpp"
 #include "les/vof.hpp"
 #include "unit/check.hpp"
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -100,6 +102,59 @@ int main(int argc, char **argv) {
   CHECK(graphs > 5000);
   CHECK_NEAR(worst_elvira, 0, 1e-9);
   CHECK(worst_youngs > 1e-2); // the test can tell a first-order normal from an exact one
+
+  // The cube (Scardovelli & Zaleski 2000's 3D relations): the volume of [0,1]^2 x [z0, z1] under m . x <= a
+  // by integrating the polygon-clipped area of each z section. That area is a quadratic in z between the z
+  // where the section's line passes a corner of the square, so three-point Gauss-Legendre between those
+  // breaks is exact. Random normals, a sixth of them with a zero or a tiny component (the 2D and 1D limits);
+  // the inverse, the symmetry V(m, a) + V(-m, -a) = 1, slabs along each direction.
+  auto cube = [&](const double m[3], double a, double z0, double z1) {
+    std::vector<double> zs = {z0, z1};
+    if (m[2] != 0)
+      for (double c : {0.0, m[0], m[1], m[0] + m[1]}) {
+        const double z = (a - c) / m[2];
+        if (z > z0 && z < z1) zs.push_back(z);
+      }
+    std::sort(zs.begin(), zs.end());
+    const double gx[3] = {-std::sqrt(0.6), 0, std::sqrt(0.6)}, gw[3] = {5.0 / 9, 8.0 / 9, 5.0 / 9};
+    double v = 0;
+    for (size_t k = 0; k + 1 < zs.size(); ++k) {
+      const double c = 0.5 * (zs[k] + zs[k + 1]), h = 0.5 * (zs[k + 1] - zs[k]);
+      for (int q = 0; q < 3; ++q)
+        v += gw[q] * h * ClippedArea(0, 1, 0, 1, m[0], m[1], a - m[2] * (c + h * gx[q]));
+    }
+    return v;
+  };
+  double worst_vol = 0, worst_inv3 = 0, worst_sym = 0, worst_slab = 0;
+  for (int n = 0; n < 600; ++n) {
+    double m[3] = {U(rng), U(rng), U(rng)};
+    if (n % 6 == 0) m[n / 6 % 3] = 0;     // a plane parallel to an axis (the 2D relation)
+    if (n % 6 == 1) m[n / 6 % 3] = 1e-13; // nearly so
+    if (n % 6 == 2) m[0] = m[1] = 0;      // a plane normal to z (1D)
+    const double a = 1.2 * (std::fabs(m[0]) + std::fabs(m[1]) + std::fabs(m[2])) * U(rng);
+    worst_vol = std::max(worst_vol, std::fabs(Volume(m, a) - cube(m, a, 0, 1)));
+    const double f = F(rng), mm[3] = {-m[0], -m[1], -m[2]};
+    worst_inv3 = std::max(worst_inv3, std::fabs(Volume(m, Alpha(m, f)) - f));
+    worst_sym = std::max(worst_sym, std::fabs(Volume(m, a) + Volume(mm, -a) - 1));
+    // A slab across z against the integral; across x and y through the same integral with the axes turned.
+    const double s0 = F(rng), s1 = s0 + (1 - s0) * F(rng);
+    worst_slab = std::max(worst_slab, std::fabs(Slab(m, a, 2, s0, s1) - cube(m, a, s0, s1)));
+    const double mx[3] = {m[1], m[2], m[0]}; // x_0 -> the integral's z
+    worst_slab = std::max(worst_slab, std::fabs(Slab(m, a, 0, s0, s1) - cube(mx, a, s0, s1)));
+  }
+  PetscCall(PetscPrintf(PETSC_COMM_WORLD,
+                        "cube: worst |V - V_exact| %.2e, |V(Alpha(f)) - f| %.2e, symmetry %.2e, slabs %.2e\n",
+                        worst_vol, worst_inv3, worst_sym, worst_slab));
+  CHECK_NEAR(worst_vol, 0, 1e-12);
+  CHECK_NEAR(worst_inv3, 0, 1e-12);
+  CHECK_NEAR(worst_sym, 0, 1e-12);
+  CHECK_NEAR(worst_slab, 0, 1e-12);
+  // Limits: half the cube under the plane through its centre, normal (1, 1, 1); a corner cut x + y + z <= 1/2
+  // holds 1/48; normal to z, the height itself.
+  const double d111[3] = {1, 1, 1}, dz[3] = {0, 0, 1};
+  CHECK_NEAR(Volume(d111, 1.5), 0.5, 1e-15);
+  CHECK_NEAR(Volume(d111, 0.5), 1.0 / 48, 1e-15);
+  CHECK_NEAR(Volume(dz, 0.3), 0.3, 1e-15);
   int code = dctest::Finish();
   PetscCall(PetscFinalize());
   return code;

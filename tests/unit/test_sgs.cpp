@@ -126,20 +126,6 @@ struct Field {
   }
 };
 
-double GMax(double a) {
-  double b;
-  MPI_Allreduce(&a, &b, 1, MPI_DOUBLE, MPI_MAX, PETSC_COMM_WORLD);
-  return b;
-}
-double GMin(double a) {
-  return -GMax(-a);
-}
-double GSum(double a) {
-  double b;
-  MPI_Allreduce(&a, &b, 1, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD);
-  return b;
-}
-
 // The shear scene: a 2 x 1 box, 48 x 32 cells (dx = 1/24 != dy = 1/32, so Delta = (dx dy dx)^(1/3) is tested
 // against its alternatives), one fluid rho = 1000, nu = 1e-3 (y+ = y sqrt(gamma/nu) spans 0..39, so the Van
 // Driest factor 1 - exp(-y+/26) varies from 0.02 to 0.77 across the box).
@@ -207,9 +193,9 @@ int main(int argc, char **argv) {
       if (!Inside(F.g, i, j, 3, vd)) return;
       worst = PetscMax(worst, std::fabs((mu - mu0) / rho)), ++n;
     }));
-    worst = GMax(worst);
+    worst = dctest::GMax(worst);
     // Round-off bar: 1e-12 of the nu_t a unit coefficient would give (the algebra says exactly 0).
-    CHECK(GSum(n) == (vd ? (kNx - 6) * (kNy - 3) : (kNx - 6) * (kNy - 6)));
+    CHECK(dctest::GSum(n) == (vd ? (kNx - 6) * (kNy - 3) : (kNx - 6) * (kNy - 6)));
     CHECK_NEAR(worst / scale, 0.0, 1e-12);
     if (!rank)
       std::printf("(a) dynamic, shear, Van Driest %s: max |nu_t| in the interior %.3e (C=1 would give %.3e); "
@@ -233,7 +219,7 @@ int main(int argc, char **argv) {
       const double exact = std::pow(0.17 * d * delta, 2) * kGamma;
       worst = PetscMax(worst, std::fabs((mu - mu0) / rho - exact) / exact);
     }));
-    worst = GMax(worst);
+    worst = dctest::GMax(worst);
     CHECK_NEAR(worst, 0.0, 1e-9); // relative; mu - mu0 loses ~1e-13 of nu_t / nu ~ 1e-1..1e2
     if (!rank)
       std::printf("(b) smagorinsky, shear, Van Driest %s: nu_t = (0.17 D Delta)^2 gamma to %.2e relative "
@@ -303,7 +289,8 @@ int main(int argc, char **argv) {
     }));
     PetscCall(
         F.Each(true, [&](PetscInt, PetscInt, double, double, double mu) { mumin = PetscMin(mumin, mu); }));
-    all = GSum(all) / (nx * ny), in = GSum(in) / GSum(nin), back = (long)GSum(back), mumin = GMin(mumin);
+    all = dctest::GSum(all) / (nx * ny), in = dctest::GSum(in) / dctest::GSum(nin),
+    back = (long)dctest::GSum(back), mumin = dctest::GMin(mumin);
     const double cm = F.sgs.CoefMean();
     if (tilt > 0) {
       CHECK(cm > 0);  // forward scatter on average
@@ -354,7 +341,8 @@ int main(int argc, char **argv) {
     }));
     PetscCall(
         F.Each(true, [&](PetscInt, PetscInt, double, double, double mu) { mumin = PetscMin(mumin, mu); }));
-    back = (long)GSum(back), deep = (long)GSum(deep), mumin = GMin(mumin), nutmin = GMin(nutmin);
+    back = (long)dctest::GSum(back), deep = (long)dctest::GSum(deep), mumin = dctest::GMin(mumin),
+    nutmin = dctest::GMin(nutmin);
     cms[sg > 0 ? 0 : 1] = F.sgs.CoefMean();
     CHECK(back > 0);
     CHECK(deep > 0);

@@ -49,17 +49,6 @@ double PsiBox(double x, double y) {
           0.06 * std::sin(tp * (-x / 0.35 + y / 0.5) + 0.4));
 }
 
-double GMax(double a) {
-  double b;
-  MPI_Allreduce(&a, &b, 1, MPI_DOUBLE, MPI_MAX, PETSC_COMM_WORLD);
-  return b;
-}
-double GSum(double a) {
-  double b;
-  MPI_Allreduce(&a, &b, 1, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD);
-  return b;
-}
-
 // Serial reference on the whole nx x ny grid, written from the equations (no DMDA): the faces come from the
 // analytic stream function, u = dpsi/dy, v = -dpsi/dx as differences along each face. With walls = true (case
 // 2) the faces beyond a slip wall are the mirror images of grid.hpp's rules (normal velocity odd about the
@@ -222,8 +211,9 @@ PetscErrorCode Case(const char *name, double (*psi)(double, double), bool walls,
     PetscCall(DMDAVecRestoreArrayRead(g.da, MU0l, &mu0));
     PetscCall(DMDAVecRestoreArrayRead(g.da, MUl, &mu));
   }
-  worst = GMax(worst), eps = GSum(eps), eps_ref = GSum(eps_ref), ratio_sum = GSum(ratio_sum);
-  n = (long)GSum(n), neg = (long)GSum(neg), pos = (long)GSum(pos);
+  worst = dctest::GMax(worst), eps = dctest::GSum(eps), eps_ref = dctest::GSum(eps_ref),
+  ratio_sum = dctest::GSum(ratio_sum);
+  n = (long)dctest::GSum(n), neg = (long)dctest::GSum(neg), pos = (long)dctest::GSum(pos);
   // The relative bar 1e-10 (tolerance 1e-10 (|nu_t| + 1e-6 max|nu_t|)): both codes evaluate the same
   // expressions in a different order; the measured difference is round-off.
   CHECK(n == (nx - 2 * m) * (ny - 2 * m));

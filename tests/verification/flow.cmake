@@ -81,14 +81,21 @@ dcflow_test(verification_seiche_les "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_
             "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/seiche_les -n 2 --tol 0.05 --
             -options_file ${OPTS}/scenes/internal_seiche.opts -method les -les_nx 80 -les_ny 40 -output_every 0.25)
 
-# The VOF-LES on a 3D grid (check_taylor_green_3d.py, whose head explains each case): a one-cell periodic depth is
-# the 2D grid; the Stokes decay of the 3D Taylor-Green vortex at Re = 1 (the z viscous terms); its breakdown at
-# Re = 1600 on 32^3 cells (the z convective terms), the dissipation peak against the spectral DNS's.
-foreach(case plane decay transition)
-  dcflow_test(verification_les3d_${case} "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_DIR}/check_taylor_green_3d.py
+# The VOF-LES on a 3D grid (check_les3d.py, whose head explains each case): a one-cell periodic depth is
+# the 2D grid, for the Taylor-Green vortex and for the lock exchange (the 3D interface and gravity); the Stokes
+# decay of the 3D Taylor-Green vortex at Re = 1 (the z viscous terms); its breakdown at Re = 1600 on 32^3 cells
+# (the z convective terms), the dissipation peak against the spectral DNS's; the 3D lock exchange's Froude
+# number, mass and bounds.
+foreach(case plane decay transition lock_plane lock_plane_z lock)
+  dcflow_test(verification_les3d_${case} "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_DIR}/check_les3d.py
               ${DCFLOW} "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/les3d_${case} --case ${case} -n 2)
 endforeach()
 # 1 and 2 ranks on a 3D grid split in z and y (24 x 20 x 16 cells): measured 1e-10 of the kinetic energy.
 dcflow_test(mpi2_les3d_ranks mpi2 ${DCTEST} ranks --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" --rtol 1e-8
             --out ${CMAKE_CURRENT_BINARY_DIR}/les3d_ranks -- -options_file ${OPTS}/scenes/taylor_green_3d.opts
             -options_file ${OPTS}/methods/les.opts -les_nx 24 -les_ny 20 -les_nz 16 -t_end 3)
+# 1 and 2 ranks on the 3D lock exchange with the dynamic model (60 x 10 x 6 cells, t = 2 s): the interface, gravity
+# and Lilly's z average across the ranks' split. Measured: 2.6e-9 of the kinetic energy, the front identical.
+dcflow_test(mpi2_les3d_lock_ranks mpi2 ${DCTEST} ranks --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" --rtol 1e-6
+            --out ${CMAKE_CURRENT_BINARY_DIR}/les3d_lock_ranks -- -options_file ${OPTS}/scenes/lock_exchange_3d.opts
+            -options_file ${OPTS}/methods/les.opts -les_nx 60 -les_ny 10 -les_nz 6 -t_end 2 -les_sgs dynamic)

@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """The VOF-LES on a 3D grid, by the Taylor-Green vortex (scenes/taylor_green_3d.opts: a periodic cube of side
-2 pi, u = sin x cos y cos z, v = -cos x sin y cos z, w = 0; one fluid).
+2 pi, u = sin x cos y cos z, v = -cos x sin y cos z, w = 0; one fluid) and the lock exchange
+(scenes/lock_exchange.opts, lock_exchange_3d.opts: the interface, gravity).
 
-  check_taylor_green_3d.py DCFLOW "MPIEXEC ..." OUT --case CASE [-n 2] [-- EXTRA dcflow OPTIONS]
+  check_les3d.py DCFLOW "MPIEXEC ..." OUT --case CASE [-n 2] [-- EXTRA dcflow OPTIONS]
 
 Cases:
   plane       A 3D grid one cell deep with periodic front and back is the 2D grid: the 2D periodic vortex
@@ -24,9 +25,22 @@ Cases:
               al. 2011, Brachet et al. 1983) at t in [4, 10] s (the coarse grid's peak comes early: measured
               0.0123 at t = 5.6 s). Without the z terms of the convection and the viscous stress the
               peak is 0.036 m^2/s^3.
+  lock_plane  The 2D lock exchange (100 x 10 cells, t = 3 s) against the same channel given a one-cell periodic
+              depth: f, u, v, p at the end, the front and the dense mass, to 1e-8 of their largest magnitude (p:
+              1e-7). This is the 3D interface (Youngs' normal from the 3x3x3 block, the plane-cube relations with
+              a zero component, three sweeps whose x and y order alternates as the 2D sweeps do), gravity and
+              the diagnostics on a 3D grid against the 2D code. Measured 4e-15 (f), 3e-14 (p).
+  lock_plane_z  The same 2D lock exchange turned to run along z: a grid two periodic cells across x (the DMDA
+              wants as many as its stencil width there), the channel along z (100 cells, walls front and back, the lock at z < 0.3 m). The 3D run's f, w, v, p on its
+              (z, y) plane against the 2D run's f, u, v, p on (x, y), to the same tolerances: the z terms of
+              the convection, the viscous stress, the projection and the VOF sweep against the 2D code's x
+              terms. Measured 7e-10 (the pressure solve's tolerance: the two x cells differ by as much).
+  lock        The 3D lock exchange (scenes/lock_exchange_3d.opts) on 100 x 10 x 6 cells to t = 5 s: the front's
+              Froude number U / sqrt(g'H) in [0.40, 0.50] (Benjamin 1968's energy-conserving 0.5; the no-slip
+              floor's DNS 0.407, Haertel et al. 2000), the dense mass kept to 1e-9, f in [0, 1] up to round-off.
 Prints each check; exits 1 on any failure.
 """
-import argparse, csv, os, shlex, shutil, subprocess, sys
+import argparse, csv, json, os, shlex, shutil, subprocess, sys
 
 import h5py
 import numpy as np
@@ -81,6 +95,66 @@ def case_plane(a):
     check(d3["div_max"].max() <= 1e-6, f"plane: max |div u| {d3['div_max'].max():.1e} <= 1e-6")
 
 
+def case_lock_plane(a):
+    scene = ["-options_file", os.path.join(OPTS, "scenes", "lock_exchange.opts"),
+             "-options_file", os.path.join(OPTS, "methods", "les.opts"), "-les_nx", "100", "-les_ny", "10",
+             "-t_end", "3", "-output_every", "3"]
+    o2, d2 = run(a, "lock_2d", scene)
+    o3, d3 = run(a, "lock_3d", scene + ["-domain_lz", "0.05", "-bc_front", "periodic", "-bc_back", "periodic",
+                                        "-les_nz", "1"])
+    s2, s3 = last_snapshot(o2), last_snapshot(o3)
+    with h5py.File(os.path.join(o2, "snap_00001.h5"), "r") as h:
+        s2["f"] = np.asarray(h["f"])
+    with h5py.File(os.path.join(o3, "snap_00001.h5"), "r") as h:
+        s3["f"] = np.squeeze(np.asarray(h["f"]))
+    for f, tol in (("f", 1e-8), ("u", 1e-8), ("v", 1e-8), ("p", 1e-7)):
+        err = np.abs(s3[f] - s2[f]).max() / np.abs(s2[f]).max()
+        check(err <= tol, f"lock_plane: {f} of the one-cell 3D grid = the 2D grid's: {err:.2e} of max |{f}| "
+                          f"<= {tol:.0e}")
+    check(len(d2["t"]) == len(d3["t"]), f"lock_plane: the same steps ({len(d2['t'])}, {len(d3['t'])})")
+    for c, scale in (("front_x", 1), ("mass_dense", 0.05)):  # the 3D mass: per 0.05 m of depth
+        err = np.abs(d3[c] - scale * d2[c]).max() / (scale * np.abs(d2[c]).max())
+        check(err <= 1e-8, f"lock_plane: {c} = the 2D run's{' x 0.05 m' if scale != 1 else ''}: {err:.2e}")
+
+
+def case_lock_plane_z(a):
+    base = ["-options_file", os.path.join(OPTS, "scenes", "lock_exchange.opts"),
+            "-options_file", os.path.join(OPTS, "methods", "les.opts"), "-t_end", "3", "-output_every", "3"]
+    o2, d2 = run(a, "lockz_2d", base + ["-les_nx", "100", "-les_ny", "10"])
+    o3, d3 = run(a, "lockz_3d", base + ["-domain_lx", "0.04", "-domain_lz", "2.0", "-bc_left", "periodic",
+                                        "-bc_right", "periodic", "-bc_front", "wall", "-bc_back", "wall",
+                                        "-dense_region", "0,0,0,0.04,0.2,0.3", "-les_nx", "2", "-les_ny", "10",
+                                        "-les_nz", "100"])
+    fields = {}
+    for o, key in ((o2, "2d"), (o3, "3d")):
+        with h5py.File(os.path.join(o, "snap_00001.h5"), "r") as h:
+            fields[key] = {k: np.squeeze(np.asarray(h[k])) for k in ("f", "u", "v", "p") + (("w",) if key == "3d" else ())}
+    f2, f3 = fields["2d"], fields["3d"]
+    for f2n, f3n, tol in (("f", "f", 1e-8), ("u", "w", 1e-8), ("v", "v", 1e-8), ("p", "p", 1e-7)):
+        a3 = f3[f3n][:, :, 0].T  # (nz, ny, x = 0) -> (ny, nz): the 2D (ny, nx)
+        err = np.abs(a3 - f2[f2n]).max() / np.abs(f2[f2n]).max()
+        check(err <= tol, f"lock_plane_z: {f3n} on the 3D grid's (z, y) plane = {f2n} of the 2D grid: {err:.2e} "
+                          f"of max |{f2n}| <= {tol:.0e}")
+        spread = np.abs(f3[f3n][:, :, 1] - f3[f3n][:, :, 0]).max() / np.abs(f2[f2n]).max()
+        check(spread <= tol, f"lock_plane_z: {f3n} the same in both x cells to {spread:.1e} <= {tol:.0e}")
+    check(len(d2["t"]) == len(d3["t"]), f"lock_plane_z: the same steps ({len(d2['t'])}, {len(d3['t'])})")
+    err = np.abs(d3["mass_dense"] - 0.04 * d2["mass_dense"]).max() / (0.04 * d2["mass_dense"].max())
+    check(err <= 1e-8, f"lock_plane_z: mass_dense = the 2D run's x 0.04 m: {err:.2e}")
+
+
+def case_lock(a):
+    _, d = run(a, "lock", ["-options_file", os.path.join(OPTS, "scenes", "lock_exchange_3d.opts"),
+                           "-options_file", os.path.join(OPTS, "methods", "les.opts"), "-les_nx", "100",
+                           "-les_ny", "10", "-les_nz", "6", "-t_end", "5"])
+    summary = json.load(open(os.path.join(a.out, "lock", "summary.json")))
+    fr = summary["front_fr"]
+    check(fr is not None and 0.40 <= fr <= 0.50, f"lock: front Froude number {fr} in [0.40, 0.50]")
+    m = d["mass_dense"]
+    check(np.abs(m / m[0] - 1).max() <= 1e-9, f"lock: dense mass kept to {np.abs(m / m[0] - 1).max():.1e}")
+    check(d["f_min"].min() >= -1e-12 and d["f_max"].max() <= 1 + 1e-12,
+          f"lock: f in [{d['f_min'].min():.2e}, {d['f_max'].max():.6f}]")
+
+
 def case_decay(a):
     nu = 1.0
     t_end = 0.5 / (6 * nu)
@@ -115,12 +189,14 @@ def main():
     p.add_argument("dcflow")
     p.add_argument("mpiexec")
     p.add_argument("out")
-    p.add_argument("--case", required=True, choices=["plane", "decay", "transition"])
+    p.add_argument("--case", required=True, choices=["plane", "decay", "transition", "lock_plane", "lock_plane_z",
+                                                       "lock"])
     p.add_argument("-n", type=int, default=2)
     p.add_argument("extra", nargs="*")
     a = p.parse_args()
     os.makedirs(a.out, exist_ok=True)
-    {"plane": case_plane, "decay": case_decay, "transition": case_transition}[a.case](a)
+    {"plane": case_plane, "decay": case_decay, "transition": case_transition, "lock_plane": case_lock_plane,
+     "lock_plane_z": case_lock_plane_z, "lock": case_lock}[a.case](a)
     print(f"{len(passes)} passed, {len(failures)} failed")
     sys.exit(1 if failures else 0)
 
