@@ -5,7 +5,8 @@ iterations per step and memory per cell, for each grid and rank count; strong-sc
   bench/les_bench.py [--grids 1500x300,750x150] [--ranks 1,2] [--steps 40] [--repeat 1] [--ceiling]
                      [--tag NAME] [-- extra dcflow options]
 
-Runs the lock exchange (petsc_options/scenes/lock_exchange.opts, methods/les.opts) from rest for --steps steps
+A grid NXxNYxNZ is a 3D one (with a 3D scene: --scene lock_exchange_3d). Runs the lock exchange
+(petsc_options/scenes/lock_exchange.opts, methods/les.opts) from rest for --steps steps
 after --warmup steps ... (the first steps include the solver set-up); writes bench/results/les_bench[_TAG].csv and
 .md with the machine line. The rank list is free, so the same script runs on a cluster (set MPIEXEC).
 
@@ -41,24 +42,29 @@ PARTS = ["PPESolve", "PPEAssemble", "VOFAdvect", "MomConvect", "Viscosity", "Mom
          "SurfaceTension", "Curvature", "Diffusion", "Outflow"]
 
 
-def command(nx, ny, out, log):
-    """The dcflow command line (without its launcher) of grid nx x ny into folder out, log its -log_view csv."""
+def command(n, out, log):
+    """The dcflow command line (without its launcher) of grid n = (nx, ny[, nz]) into folder out, log its -log_view
+    csv."""
+    cells = [opt for o, c in zip(("-les_nx", "-les_ny", "-les_nz"), n) for opt in (o, str(c))]
     return [dcflow, "-options_file", f"{root}/petsc_options/scenes/{a.scene}.opts", "-options_file",
-            f"{root}/petsc_options/methods/{a.method}.opts", "-les_nx", str(nx), "-les_ny", str(ny), "-max_steps",
+            f"{root}/petsc_options/methods/{a.method}.opts"] + cells + ["-max_steps",
             str(a.steps), "-output_dir", out, "-output_overwrite", "-log_view", f":{log}:ascii_csv"] + extra
 
 
-def run_one(grid, nx, ny, n, rep):
+def run_one(grid, dims, n, rep):
     """One run of grid on n ranks: its row (time per step, split, PPE iterations, memory) and summary.json."""
-    out = os.path.join(work, f"les_{nx}x{ny}_n{n}{a.tag}")
+    out = os.path.join(work, f"les_{grid}_n{n}{a.tag}")
     log = out + "_log.csv"
-    t, s, d = run_timed(mpiexec + ["-n", str(n)] + command(nx, ny, out, log), out, log)
+    t, s, d = run_timed(mpiexec + ["-n", str(n)] + command(dims, out, log), out, log)
+    cells = 1
+    for c in dims:
+        cells *= c
     its = [float(x["ppe_iterations"]) for x in d[1:]]
     step = t[("Step", "summary")] / a.steps
-    row = {"grid": grid, "cells": nx * ny, "ranks": n, "steps": a.steps, "s_per_step": step,
-           "us_per_cell_step": 1e6 * step / (nx * ny), "core_us_per_cell_step": 1e6 * step * n / (nx * ny),
+    row = {"grid": grid, "cells": cells, "ranks": n, "steps": a.steps, "s_per_step": step,
+           "us_per_cell_step": 1e6 * step / cells, "core_us_per_cell_step": 1e6 * step * n / cells,
            "ppe_its_mean": sum(its) / len(its), "ppe_its_max": max(its),
-           "setup_s": t[("Setup", "summary")], "mem_bytes_per_cell": s.get("memory_max_bytes", 0) / (nx * ny)}
+           "setup_s": t[("Setup", "summary")], "mem_bytes_per_cell": s.get("memory_max_bytes", 0) / cells}
     row.update(event_fractions(t, PARTS + ["PCSetUp", "KSPSolve"]))
     print(f"  {grid} on {n} (run {rep + 1} of {a.repeat}): {step * 1e3:.2f} ms/step, "
           f"{row['us_per_cell_step']:.3f} us/cell-step, PPE {row['ppe_its_mean']:.1f} its, "
@@ -70,15 +76,15 @@ probe_before = core_probe()
 print("bench:", probe_before, flush=True)
 rows, pairs = [], {}  # pairs: grid -> per repetition (1-rank alone, pinned a, pinned b) s/step
 for grid in a.grids.split(","):
-    nx, ny = (int(v) for v in grid.split("x"))
+    dims = [int(v) for v in grid.split("x")]
     runs = {}
     for rep in range(a.repeat):
         for n in (int(r) for r in a.ranks.split(",")):
-            row, s = run_one(grid, nx, ny, n, rep)
+            row, s = run_one(grid, dims, n, rep)
             runs.setdefault(n, []).append(row)
         if a.ceiling and 1 in runs:
-            ceiling_repetition(pairs, grid, runs[1][-1]["s_per_step"], a.steps, lambda o, g: command(nx, ny, o, g),
-                               os.path.join(work, f"les_{nx}x{ny}{a.tag}"))
+            ceiling_repetition(pairs, grid, runs[1][-1]["s_per_step"], a.steps, lambda o, g: command(dims, o, g),
+                               os.path.join(work, f"les_{grid}{a.tag}"))
     rows += [fastest_of(rs) for rs in runs.values()]
 version = s.get("petsc_version", "?").strip()
 

@@ -130,8 +130,8 @@ cli_error(region_3d_count 1 "option -dense_region: needs 6 numbers per box x0,y0
 cli_error(region_3d_outside 1 "option -dense_region: box 0,0,0.05,0.3,0.2,0.2 needs 0 <= z0 < z1 <= 0.1"
           ${LOCK} -domain_lz 0.1 -dense_region 0,0,0.05,0.3,0.2,0.2)
 cli_error(sph_3d 1 "option -domain_lz 0.1: method sph runs 2D scenes" ${LOCK} -domain_lz 0.1 -method sph)
-cli_error(les_3d_effect 1 "effect surface_tension of method les runs 2D scenes so far"
-          -options_file ${OPTS}/scenes/lock_exchange_paper.opts -method les -domain_lz 0.1)
+cli_error(les_3d_effect 1 "effect diffusion of method les runs 2D scenes so far"
+          -options_file ${OPTS}/scenes/lock_exchange_miscible.opts -method les -domain_lz 0.1)
 cli_error(les_3d_sgs_dz 1 "option -les_sgs_dz 0.1: a 3D grid has its own cell depth"
           -options_file ${OPTS}/scenes/taylor_green_3d.opts -method les -les_sgs smagorinsky -les_sgs_dz 0.1)
 cli_error(les_nz_2d 1 "option -les_nz 8: needs a 3D scene \\(-domain_lz\\)" ${LOCK} -les_nz 8)
@@ -322,7 +322,7 @@ foreach(n 1 2)
   endif()
   dcflow_test(scene_walk_sph_n${n} "${l}" ${DCFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scene_walk.py ${DCFLOW}
               "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/scene_walk_sph_n${n} -n ${n} --method sph
-              --not-provided taylor_green_periodic,taylor_green_3d,lock_exchange_3d --)
+              --not-provided taylor_green_periodic,taylor_green_3d,lock_exchange_3d,static_droplet_3d --)
   dcflow_test(scene_walk_les_n${n} "${l}" ${DCFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scene_walk.py ${DCFLOW}
               "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/scene_walk_les_n${n} -n ${n} --method les
               --not-provided hydrostatic_tank,poiseuille --)

@@ -36,9 +36,15 @@ PetscErrorCode VecCheckFinite(Vec v, const char *field, std::string *what) {
 }
 
 PetscErrorCode SolveCheckFinite(const char *solve, Mat A, Vec b, Vec x, Vec work, std::string *what) {
+  PetscBool diagonal;
   PetscFunctionBeginUser;
-  PetscCall(MatGetDiagonal(A, work));
-  PetscCall(VecCheckFinite(work, "matrix diagonal", what));
+  // A hypre struct matrix (-ppe_pc_type pfmg | smg) gives no diagonal: it is checked through the rest.
+  PetscCall(MatHasOperation(A, MATOP_GET_DIAGONAL, &diagonal));
+  what->clear();
+  if (diagonal) {
+    PetscCall(MatGetDiagonal(A, work));
+    PetscCall(VecCheckFinite(work, "matrix diagonal", what));
+  }
   if (what->empty()) PetscCall(VecCheckFinite(b, "right-hand side", what));
   if (what->empty()) PetscCall(VecCheckFinite(x, "initial guess", what));
   if (!what->empty()) *what = std::string(solve) + ": " + *what + " before the solve; the step is not taken";

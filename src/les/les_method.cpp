@@ -242,14 +242,13 @@ PetscErrorCode LesMethod::SetUp(const Scene &scene) {
                  SideName(k), BcName(scene.bc[k]));
   if (scene.ThreeD()) { // what runs in 3D so far (docs/design.md)
     for (const auto &e : scene.effects.Names())
-      DcCheckInput(e == "viscosity" || e == "gravity" || e == "interface",
+      DcCheckInput(e == "viscosity" || e == "gravity" || e == "interface" || e == "surface_tension",
                    "option -effects %s: effect %s of method les runs 2D scenes so far (in 3D: gravity, "
-                   "viscosity, interface)",
+                   "viscosity, interface, surface_tension)",
                    scene.effects.Joined().c_str(), e.c_str());
     DcCheckInput(s_.vof_normal == 0 || !scene.effects.Has("interface"),
                  "option -les_vof_normal %s: the 3D interface has Youngs' normal so far",
                  normal_names[s_.vof_normal]);
-    DcCheckInput(viscous_ == 0, "option -les_viscous implicit: method les has it in 2D scenes so far");
     for (int k = 0; k < 6; ++k)
       DcCheckInput(scene.bc[k] != Bc::Outflow,
                    "option -bc_%s outflow: method les has wall, slip and periodic sides in 3D so far",

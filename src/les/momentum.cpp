@@ -204,7 +204,7 @@ PetscErrorCode ConvectionTerm3(const LesGrid &g, Convection s, const Vec Xl[3], 
 }
 
 PetscErrorCode ViscousTerm3(const LesGrid &g, const Vec Xl[3], Vec MUl, Vec RHOl, const Vec N[3],
-                            bool harmonic) {
+                            bool harmonic, bool transpose_only) {
   Arrays3 a;
   const PetscScalar *mu, *rho;
   PetscFunctionBeginUser;
@@ -216,24 +216,20 @@ PetscErrorCode ViscousTerm3(const LesGrid &g, const Vec Xl[3], Vec MUl, Vec RHOl
   PetscCall(VecGetArrayRead(MUl, &mu));
   PetscCall(VecGetArrayRead(RHOl, &rho));
   const double ih[3] = {1 / g.dx, 1 / g.dy, 1 / g.dz};
-  // The viscosity on the edge at the low corner (in c and d) of cell q, among its four cells: the mean of
-  // CornerViscosity.
-  auto edge_mu = [&](PetscInt q, PetscInt sc, PetscInt sd) {
-    const double m[4] = {mu[q], mu[q - sc], mu[q - sd], mu[q - sc - sd]};
-    if (!harmonic) return 0.25 * (m[0] + m[1] + m[2] + m[3]);
-    return m[0] > 0 && m[1] > 0 && m[2] > 0 && m[3] > 0 ? 4 / (1 / m[0] + 1 / m[1] + 1 / m[2] + 1 / m[3])
-                                                        : 0.0;
-  };
+  // Full stress: tau_cc = 2 mu dx_c/dx_c, tau_cd = mu (dx_c/dx_d + dx_d/dx_c); the transposed part only: mu
+  // dx_c/dx_c and mu dx_d/dx_c.
+  const double n2 = transpose_only ? 1 : 2, cu = transpose_only ? 0 : 1;
   ForFacePairs(
       g, l, a,
       [&](const PetscScalar *xc, const PetscScalar *xd, PetscInt sc, PetscInt sd, int c, int d, PetscInt p) {
-        if (d == c) { // tau_cc = 2 mu dx_c/dx_c at the cell centres either side of the face
-          auto t = [&](PetscInt q) { return 2 * mu[q] * (xc[q + sc] - xc[q]) * ih[c]; };
+        if (d == c) { // tau_cc at the cell centres either side of the face
+          auto t = [&](PetscInt q) { return n2 * mu[q] * (xc[q + sc] - xc[q]) * ih[c]; };
           return (t(p) - t(p - sc)) * ih[c];
         }
-        // tau_cd = mu (dx_c/dx_d + dx_d/dx_c) on the edges either side along d
+        // tau_cd on the edges either side along d
         auto t = [&](PetscInt q) {
-          return edge_mu(q, sc, sd) * ((xc[q] - xc[q - sd]) * ih[d] + (xd[q] - xd[q - sc]) * ih[c]);
+          return EdgeViscosity(mu, q, sc, sd, harmonic) *
+                 (cu * (xc[q] - xc[q - sd]) * ih[d] + (xd[q] - xd[q - sc]) * ih[c]);
         };
         return (t(p + sd) - t(p)) * ih[d];
       },

@@ -32,11 +32,17 @@ PetscErrorCode MaxRate(const LesGrid &g, Vec Ul, Vec Vl, PetscReal *rate);
 // The same three on a 3D grid (g.dim == 3), for the components X[0..2] = u, v, w (ghosted) and their terms
 // N[0..2], each written once over a pair of directions: component c on its faces, fluxes through the faces
 // of its control volume normal to direction d. The 2D functions above are the pair loop unrolled (kept as
-// they are, so that 2D results stay identical to the bit). The viscous stress is the full one only (the
-// implicit viscosity is 2D so far).
+// they are, so that 2D results stay identical to the bit). transpose_only as in ViscousTerm.
 PetscErrorCode ConvectionTerm3(const LesGrid &g, Convection scheme, const Vec Xl[3], const Vec N[3]);
 PetscErrorCode ViscousTerm3(const LesGrid &g, const Vec Xl[3], Vec MUl, Vec RHOl, const Vec N[3],
-                            bool harmonic);
+                            bool harmonic, bool transpose_only = false);
+// The viscosity on the edge at the low corner, in directions a and b, of the cell at flat index q (sa, sb
+// their strides): CornerViscosity over its four cells.
+inline double EdgeViscosity(const PetscScalar *mu, PetscInt q, PetscInt sa, PetscInt sb, bool harmonic) {
+  const double m[4] = {mu[q], mu[q - sa], mu[q - sb], mu[q - sa - sb]};
+  if (!harmonic) return 0.25 * (m[0] + m[1] + m[2] + m[3]);
+  return m[0] > 0 && m[1] > 0 && m[2] > 0 && m[3] > 0 ? 4 / (1 / m[0] + 1 / m[1] + 1 / m[2] + 1 / m[3]) : 0.0;
+}
 PetscErrorCode MaxRate3(const LesGrid &g, const Vec Xl[3], PetscReal *rate);
 // Whether the face of u(i,j) / v(i,j) is a boundary face with a fixed normal velocity.
 inline bool UFixed(const LesGrid &g, PetscInt i) {

@@ -4,6 +4,7 @@
 #include "common/options.hpp"
 #include "les/momentum.hpp"
 #include "les/ppe_multigrid.hpp"
+#include <cstring>
 #include <string>
 
 namespace dcflow {
@@ -30,6 +31,18 @@ PetscErrorCode Projection::SetUp(const LesGrid &g, Vec RHOl) {
   PetscCall(SolverCheckTypes("ppe_"));
   PetscCall(LogEvent("PPEAssemble", &ev_asm_));
   PetscCall(LogEvent("PPESolve", &ev_solve_));
+  // hypre's structured multigrid (-ppe_pc_type pfmg | smg) takes the operator as a hypre struct matrix, which
+  // PETSc 3.18 builds from a 3D DMDA without periodic sides only; on the 3D lock exchange with walls the runs
+  // under it (GMRES; CG stops as indefinite on the singular operator) move the front 13 % from BoomerAMG's at
+  // the same tolerance, so the matrix it builds is not this operator yet: refused until it is.
+  char pc[64] = "";
+  PetscBool pc_set;
+  PetscCall(PetscOptionsGetString(NULL, "ppe_", "-pc_type", pc, sizeof pc, &pc_set));
+  DcCheckInput(
+      !pc_set || (std::strcmp(pc, PCPFMG) && std::strcmp(pc, PCSMG)),
+      "option -ppe_pc_type %s: hypre's structured multigrid is not available for the VOF-LES pressure yet "
+      "(use -ppe_pc_type hypre, gamg, or mg in 2D)",
+      pc);
   PetscCall(DMCreateMatrix(g.dap, &A_));
   PetscCall(DMCreateLocalVector(g.da, &rho_pc_));
   PetscCall(DMCreateGlobalVector(g.dap, &b_));

@@ -28,7 +28,7 @@ public:
   PetscErrorCode Implicit(LesState &s, PetscReal k, const Faces &X, PetscInt *its, bool *ok,
                           std::string *what) override {
     PetscFunctionBeginUser;
-    if (implicit_) PetscCall(solver_.Solve(s.g, s.MUl, s.RHOl, k, X[0], X[1], its, ok, what));
+    if (implicit_) PetscCall(solver_.Solve(s.g, s.MUl, s.RHOl, k, X[0], X[1], X[2], its, ok, what));
     PetscFunctionReturn(PETSC_SUCCESS);
   }
   PetscErrorCode StableDt(LesState &s, DtLimit *lim) override {
@@ -44,7 +44,7 @@ public:
     PetscCall(PetscLogEventBegin(ev_, 0, 0, 0, 0));
     if (s.g.dim == 3) {
       const Vec X[3] = {s.Ul, s.Vl, s.Wl};
-      PetscCall(ViscousTerm3(s.g, X, s.MUl, s.RHOl, N.data(), harmonic_));
+      PetscCall(ViscousTerm3(s.g, X, s.MUl, s.RHOl, N.data(), harmonic_, implicit_));
     } else
       PetscCall(ViscousTerm(s.g, s.Ul, s.Vl, s.MUl, s.RHOl, N[0], N[1], harmonic_, implicit_));
     PetscCall(PetscLogEventEnd(ev_, 0, 0, 0, 0));

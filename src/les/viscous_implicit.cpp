@@ -119,26 +119,90 @@ PetscErrorCode ImplicitViscous::Assemble(const LesGrid &g, Vec MUl, Vec RHOl, Pe
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+// 3D: for each direction d, the two neighbours of face p along d with weights k mu / (rho_f h_d^2): cell
+// viscosities along the component's own direction, edge viscosities across it. Along c, a neighbour beyond
+// the last face or the fixed first one is a wall face (u = 0); across, a wall side mirrors the face (-u
+// no-slip, +u slip) into the diagonal; a periodic side wraps.
+PetscErrorCode ImplicitViscous::Assemble3(const LesGrid &g, Vec MUl, Vec RHOl, PetscReal k, int c, Vec Xs) {
+  const PetscScalar *mu, *rho, *xs;
+  PetscScalar *b;
+  PetscInt gxs, gys, gzs, gxm, gym;
+  PetscFunctionBeginUser;
+  PetscCall(MatZeroEntries(A_));
+  PetscCall(DMDAGetGhostCorners(g.da, &gxs, &gys, &gzs, &gxm, &gym, NULL));
+  const PetscInt st[3] = {1, gxm, gxm * gym}, nn[3] = {g.nx, g.ny, g.nz};
+  const double h[3] = {g.dx, g.dy, g.dz};
+  PetscCall(VecGetArrayRead(MUl, &mu));
+  PetscCall(VecGetArrayRead(RHOl, &rho));
+  PetscCall(VecGetArrayRead(Xs, &xs));
+  PetscCall(VecGetArray(b_, &b));
+  PetscInt o = 0;
+  for (PetscInt kk = g.zs; kk < g.zs + g.zm; ++kk)
+    for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
+      for (PetscInt i = g.xs; i < g.xs + g.xm; ++i, ++o) {
+        const PetscInt p = (i - gxs) + (j - gys) * st[1] + (kk - gzs) * st[2], at[3] = {i, j, kk};
+        MatStencil row = {kk, j, i, 0}, col[7];
+        PetscScalar val[7];
+        PetscInt n = 0;
+        b[o] = xs[o];
+        if (FaceFixed(g, c, at[c])) {
+          col[n] = row, val[n++] = 1;
+          PetscCall(MatSetValuesStencil(A_, 1, &row, n, col, val, ADD_VALUES));
+          continue;
+        }
+        const double kr = k / (0.5 * (rho[p] + rho[p - st[c]]));
+        double diag = 1;
+        for (int d = 0; d < 3; ++d) {
+          const double a = kr / (h[d] * h[d]);
+          const double wp = a * (d == c ? mu[p] : EdgeViscosity(mu, p + st[d], st[c], st[d], harmonic_)),
+                       wm = a * (d == c ? mu[p - st[c]] : EdgeViscosity(mu, p, st[c], st[d], harmonic_));
+          diag += wp + wm;
+          for (int sgn : {1, -1}) {
+            PetscInt t[3] = {i, j, kk};
+            t[d] += sgn;
+            const double w = sgn > 0 ? wp : wm;
+            const bool inside =
+                d == c ? (sgn > 0 ? t[d] < nn[d] : t[d] > 0 || (t[d] == 0 && !FaceFixed(g, c, 0)))
+                       : t[d] >= 0 && t[d] < nn[d];
+            if (inside || g.periodic[d])
+              col[n] = {t[2], t[1], t[0], 0}, val[n++] = -w;
+            else if (d != c) // the mirrored ghost across a wall side: -u (no-slip) or +u (slip)
+              diag += (g.bc[2 * d + (sgn > 0 ? 1 : 0)] == Bc::Wall ? 1.0 : -1.0) * w;
+          }
+        }
+        col[n] = row, val[n++] = diag;
+        // Added: a periodic direction of one or two cells names a column twice (as the pressure matrix).
+        PetscCall(MatSetValuesStencil(A_, 1, &row, n, col, val, ADD_VALUES));
+      }
+  PetscCall(VecRestoreArray(b_, &b));
+  PetscCall(VecRestoreArrayRead(Xs, &xs));
+  PetscCall(VecRestoreArrayRead(RHOl, &rho));
+  PetscCall(VecRestoreArrayRead(MUl, &mu));
+  PetscCall(MatAssemblyBegin(A_, MAT_FINAL_ASSEMBLY));
+  PetscCall(MatAssemblyEnd(A_, MAT_FINAL_ASSEMBLY));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 PetscErrorCode ImplicitViscous::Solve(const LesGrid &g, Vec MUl, Vec RHOl, PetscReal k, Vec Us, Vec Vs,
-                                      PetscInt *its, bool *ok, std::string *what) {
+                                      Vec Ws, PetscInt *its, bool *ok, std::string *what) {
   PetscFunctionBeginUser;
   *ok = true, *its = 0;
   PetscCall(PetscLogEventBegin(ev_, 0, 0, 0, 0));
-  for (int comp = 0; comp < 2; ++comp) {
-    Vec X = comp == 0 ? Us : Vs;
+  static const char *const names[3] = {"momentum solve (mom_, u)", "momentum solve (mom_, v)",
+                                       "momentum solve (mom_, w)"};
+  for (int comp = 0; comp < g.dim; ++comp) {
+    Vec X = comp == 0 ? Us : comp == 1 ? Vs : Ws;
     KSPConvergedReason reason;
     PetscInt n;
-    PetscCall(Assemble(g, MUl, RHOl, k, comp, X));
+    PetscCall(g.dim == 3 ? Assemble3(g, MUl, RHOl, k, comp, X) : Assemble(g, MUl, RHOl, k, comp, X));
     PetscCall(VecCopy(X, x_));
-    PetscCall(SolveCheckFinite(comp ? "momentum solve (mom_, v)" : "momentum solve (mom_, u)", A_, b_, x_, X,
-                               what));
+    PetscCall(SolveCheckFinite(names[comp], A_, b_, x_, X, what));
     if (!what->empty()) {
       *ok = false;
       break;
     }
     PetscCall(KSPSetOperators(ksp_, A_, A_));
-    PetscCall(
-        SolveCatching(comp ? "momentum solve (mom_, v)" : "momentum solve (mom_, u)", ksp_, b_, x_, what));
+    PetscCall(SolveCatching(names[comp], ksp_, b_, x_, what));
     if (!what->empty()) {
       *ok = false;
       break;
@@ -151,7 +215,10 @@ PetscErrorCode ImplicitViscous::Solve(const LesGrid &g, Vec MUl, Vec RHOl, Petsc
       PetscCall(PetscSNPrintf(msg, sizeof msg,
                               "momentum solve (mom_, %s) diverged: %s after %d iterations; try "
                               "-mom_ksp_type gmres or a smaller time step",
-                              comp ? "v" : "u", KSPConvergedReasons[reason], (int)n));
+                              comp == 0   ? "u"
+                              : comp == 1 ? "v"
+                                          : "w",
+                              KSPConvergedReasons[reason], (int)n));
       *ok = false, *what = msg;
       break;
     }

@@ -38,6 +38,17 @@ Cases:
   lock        The 3D lock exchange (scenes/lock_exchange_3d.opts) on 100 x 10 x 6 cells to t = 5 s: the front's
               Froude number U / sqrt(g'H) in [0.40, 0.50] (Benjamin 1968's energy-conserving 0.5; the no-slip
               floor's DNS 0.407, Haertel et al. 2000), the dense mass kept to 1e-9, f in [0, 1] up to round-off.
+  drop        The static drop in 3D (scenes/static_droplet_3d.opts: a sphere of D = 0.8, sigma = 1, La = 12000)
+              on 32^3 cells to t = 0.2 s: the Laplace jump (mean p where f > 0.999 less the mean where f <
+              0.001) within 2 % of 2 sigma / R = 5 (measured -0.54 %; a wrong sign or factor in the mean
+              curvature fails it), the volume kept to 1e-10, and the spurious currents' capillary number Ca =
+              max |u| sqrt(D / sigma) at t = 0.2 s below 0.15: measured 0.064 (0.090 at most), where the 2D
+              drop has 2e-7. The heights' curvature spreads by +-2 % over the interfacial cells (4.91..5.09
+              at R / h = 12.8, the same with 160^3 samples of the initial fractions instead of 64^3), and
+              that imbalance drives the currents; the bound records the present state, not a target.
+  pfmg        -ppe_pc_type pfmg and smg (hypre's structured multigrid) refused in one line, with no results:
+              PETSc 3.18's hypre struct matrix, built from the pressure DMDA, did not reproduce the assembled
+              operator (the lock exchange's front 13 % off BoomerAMG's at the same tolerance).
 Prints each check; exits 1 on any failure.
 """
 import argparse, csv, json, os, shlex, shutil, subprocess, sys
@@ -155,6 +166,37 @@ def case_lock(a):
           f"lock: f in [{d['f_min'].min():.2e}, {d['f_max'].max():.6f}]")
 
 
+def case_drop(a):
+    out, d = run(a, "drop", ["-options_file", os.path.join(OPTS, "scenes", "static_droplet_3d.opts"),
+                             "-options_file", os.path.join(OPTS, "methods", "les.opts"), "-les_nx", "32", "-les_ny",
+                             "32", "-les_nz", "32", "-t_end", "0.2", "-output_every", "0.2"])
+    with h5py.File(os.path.join(out, "snap_00001.h5"), "r") as h:
+        f, p = np.asarray(h["f"]), np.asarray(h["p"])
+    jump = p[f > 0.999].mean() - p[f < 0.001].mean()
+    check(abs(jump / 5 - 1) <= 0.02, f"drop: Laplace jump {jump:.4f}, {100 * (jump / 5 - 1):+.2f} % of 2 sigma / R = 5 "
+                                     "(bound 2 %)")
+    ca = d["u_max"][-1] * np.sqrt(0.8)
+    check(ca <= 0.15, f"drop: Ca = max |u| sqrt(D / sigma) = {ca:.2e} at t = 0.2 s (bound 0.15; the largest over "
+                      f"the run {d['u_max'].max() * np.sqrt(0.8):.2e})")
+    m = d["mass_dense"]
+    check(np.abs(m / m[0] - 1).max() <= 1e-10, f"drop: volume kept to {np.abs(m / m[0] - 1).max():.1e}")
+
+
+def case_pfmg(a):
+    for pc in ("pfmg", "smg"):
+        out = os.path.join(a.out, f"pfmg_{pc}")
+        shutil.rmtree(out, ignore_errors=True)
+        cmd = shlex.split(a.mpiexec) + ["-n", str(a.n), a.dcflow, "-options_file",
+                                        os.path.join(OPTS, "scenes", "lock_exchange_3d.opts"), "-options_file",
+                                        os.path.join(OPTS, "methods", "les.opts"), "-bc_front", "wall", "-bc_back",
+                                        "wall", "-ppe_pc_type", pc, "-output_dir", out]
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        errors = [l for l in p.stderr.splitlines() if l.startswith("dcflow: error:")]
+        check(p.returncode == 1 and len(errors) == 1 and f"-ppe_pc_type {pc}" in errors[0]
+              and not os.path.exists(os.path.join(out, "diagnostics.csv")),
+              f"pfmg: -ppe_pc_type {pc} refused in one line, no results (exit {p.returncode}: {errors[:1]})")
+
+
 def case_decay(a):
     nu = 1.0
     t_end = 0.5 / (6 * nu)
@@ -190,13 +232,15 @@ def main():
     p.add_argument("mpiexec")
     p.add_argument("out")
     p.add_argument("--case", required=True, choices=["plane", "decay", "transition", "lock_plane", "lock_plane_z",
-                                                       "lock"])
+                                                       "lock", "drop", "pfmg"])
     p.add_argument("-n", type=int, default=2)
-    p.add_argument("extra", nargs="*")
-    a = p.parse_args()
+    argv = sys.argv[1:]
+    k = argv.index("--") if "--" in argv else len(argv)  # what follows '--' goes to every run
+    a = p.parse_args(argv[:k])
+    a.extra = argv[k + 1:]
     os.makedirs(a.out, exist_ok=True)
     {"plane": case_plane, "decay": case_decay, "transition": case_transition, "lock_plane": case_lock_plane,
-     "lock_plane_z": case_lock_plane_z, "lock": case_lock}[a.case](a)
+     "lock_plane_z": case_lock_plane_z, "lock": case_lock, "drop": case_drop, "pfmg": case_pfmg}[a.case](a)
     print(f"{len(passes)} passed, {len(failures)} failed")
     sys.exit(1 if failures else 0)
 

@@ -86,7 +86,7 @@ dcflow_test(verification_seiche_les "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_
 # decay of the 3D Taylor-Green vortex at Re = 1 (the z viscous terms); its breakdown at Re = 1600 on 32^3 cells
 # (the z convective terms), the dissipation peak against the spectral DNS's; the 3D lock exchange's Froude
 # number, mass and bounds.
-foreach(case plane decay transition lock_plane lock_plane_z lock)
+foreach(case plane decay transition lock_plane lock_plane_z lock drop pfmg)
   dcflow_test(verification_les3d_${case} "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_DIR}/check_les3d.py
               ${DCFLOW} "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/les3d_${case} --case ${case} -n 2)
 endforeach()
@@ -99,3 +99,9 @@ dcflow_test(mpi2_les3d_ranks mpi2 ${DCTEST} ranks --dcflow ${DCFLOW} --mpiexec "
 dcflow_test(mpi2_les3d_lock_ranks mpi2 ${DCTEST} ranks --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" --rtol 1e-6
             --out ${CMAKE_CURRENT_BINARY_DIR}/les3d_lock_ranks -- -options_file ${OPTS}/scenes/lock_exchange_3d.opts
             -options_file ${OPTS}/methods/les.opts -les_nx 60 -les_ny 10 -les_nz 6 -t_end 2 -les_sgs dynamic)
+# The implicit viscosity (-les_viscous implicit, the mom_ KSP) on a 3D grid against the 2D code's, in both planes.
+foreach(case lock_plane lock_plane_z)
+  dcflow_test(verification_les3d_${case}_implicit "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_DIR}/check_les3d.py
+              ${DCFLOW} "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/les3d_${case}_implicit --case ${case} -n 2
+              -- -les_viscous implicit)
+endforeach()

@@ -50,3 +50,17 @@ set_tests_properties(verification_vof_reversed_n32 verification_vof_reversed_n64
                      verification_vof_zalesak_order verification_vof_reversed_elvira_n32
                      verification_vof_reversed_elvira_n64 verification_vof_reversed_elvira_n128
                      PROPERTIES TIMEOUT 180)
+
+# The 3D VOF on the deformation test of LeVeque (1996) / Enright et al. (2002) (tests/verification/test_vof3d.cpp):
+# the volume kept to 1e-12 on every step, f in [0, 1], on 32^3 cells on 2 ranks; the 1- and 2-rank shape errors
+# identical to 10 digits.
+add_executable(test_vof3d verification/test_vof3d.cpp)
+target_link_libraries(test_vof3d PRIVATE dcflow_core)
+target_include_directories(test_vof3d PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+dcflow_test(verification_vof3d_deformation "verification;mpi2" ${MPIRUN} -n 2 $<TARGET_FILE:test_vof3d> -n 32)
+set(VOF3 "${MPIRUN_STR} -n")
+set(VOF3_FP "$<TARGET_FILE:test_vof3d> -n 24 | grep fingerprint")
+dcflow_test(verification_vof3d_ranks "verification;mpi2" sh -c "a=$(${VOF3} 1 ${VOF3_FP})
+b=$(${VOF3} 2 ${VOF3_FP})
+echo \"$a / $b\"
+test \"$a\" = \"$b\"")
