@@ -4,7 +4,7 @@ dissipation rate -dE/dt (per unit mass) over t in [0, T], on each grid with each
 the cost per cell-step, and the error of the dissipation history against the DNS's published landmarks.
 
   bench/taylor_green_3d.py [--grids 32,64] [--sgs none,smagorinsky,dynamic] [--convection vanleer]
-                           [--ranks 2] [--t-end 14] [--tag NAME] [-- extra dcflow options]
+                           [--ranks 2] [--t-end 14] [--tag NAME] [--replot] [-- extra dcflow options]
 
 The reference: the 512^3 pseudo-spectral DNS of van Rees et al. (2011, J. Comput. Phys. 230, 2794), also the
 International Workshop on High-Order CFD Methods' case C3.5 (Brachet et al. 1983 at lower resolution): the
@@ -30,6 +30,7 @@ ap.add_argument("--convection", default="vanleer")
 ap.add_argument("--ranks", type=int, default=2)
 ap.add_argument("--t-end", type=float, default=14)
 ap.add_argument("--tag", default="")
+ap.add_argument("--replot", action="store_true", help="the table and plot from the runs already in bench/work")
 a, extra, argv = parse(ap)
 work = os.path.join(ROOT, "bench", "work")
 os.makedirs(work, exist_ok=True)
@@ -43,10 +44,11 @@ for n in (int(v) for v in a.grids.split(",")):
                          "-options_file", f"{ROOT}/petsc_options/methods/les.opts", "-les_nx", str(n), "-les_ny",
                          str(n), "-les_nz", str(n), "-les_sgs", sgs, "-les_convection", a.convection, "-t_end",
                          str(a.t_end), "-output_every", str(a.t_end), "-output_dir", out, "-output_overwrite"] + extra
-        print("bench:", " ".join(cmd), flush=True)
-        p = subprocess.run(cmd, capture_output=True, text=True, env=ENV)
-        if p.returncode:
-            sys.exit(f"bench: exit {p.returncode}: {p.stderr[-800:]}")
+        if not a.replot:
+            print("bench:", " ".join(cmd), flush=True)
+            p = subprocess.run(cmd, capture_output=True, text=True, env=ENV)
+            if p.returncode:
+                sys.exit(f"bench: exit {p.returncode}: {p.stderr[-800:]}")
         s = json.load(open(os.path.join(out, "summary.json")))
         d = list(csv.DictReader(open(os.path.join(out, "diagnostics.csv"))))
         t = np.array([float(r["t"]) for r in d])

@@ -84,8 +84,9 @@ dcflow_test(unit_sgs3_n1 "unit;verification" ${MPIRUN} -n 1 $<TARGET_FILE:test_s
 dcflow_test(unit_sgs3_n2 "unit;verification;mpi2" ${MPIRUN} -n 2 $<TARGET_FILE:test_sgs3>)
 # The dynamic model on a 3D grid (Sgs::Apply3) against an independent serial Germano-Lilly evaluation
 # (tests/unit/test_sgs3_germano.cpp): nu_t cell by cell on multi-mode analytic fields, all sides periodic (Lilly's
-# z-line average, every cell; C constant along z; CoefMean) and z slip walls (the local filter average, cells 4+
-# from the walls), grids split along x and along z on 2 ranks, to 1e-10 of max |nu_t|. Measured: 5.7e-16 at worst;
+# z-line average, -les_sgs_average spanwise, every cell; C constant along z; CoefMean) and z slip walls (the local
+# filter average, cells 4+ from the walls), grids split along x and along z on 2 ranks, to 1e-10 of max |nu_t|.
+# Measured: 5.7e-16 at worst;
 # with alpha^2 = 2 in the reference, off by 0.69 .. 0.72; the z average replaced by the filter, 0.82 .. 1.04. < 2 s.
 dcflow_test(unit_sgs3_germano_n1 "unit;verification" ${MPIRUN} -n 1 $<TARGET_FILE:test_sgs3_germano>)
 dcflow_test(unit_sgs3_germano_n2 "unit;verification;mpi2" ${MPIRUN} -n 2 $<TARGET_FILE:test_sgs3_germano>)
@@ -132,6 +133,8 @@ cli_error(region_3d_outside 1 "option -dense_region: box 0,0,0.05,0.3,0.2,0.2 ne
 cli_error(sph_3d 1 "option -domain_lz 0.1: method sph runs 2D scenes" ${LOCK} -domain_lz 0.1 -method sph)
 cli_error(les_3d_effect 1 "effect diffusion of method les runs 2D scenes so far"
           -options_file ${OPTS}/scenes/lock_exchange_miscible.opts -method les -domain_lz 0.1)
+cli_error(les_sgs_average_2d 1 "option -les_sgs_average spanwise: needs -les_sgs dynamic on a 3D grid"
+          ${LOCK} -les_sgs dynamic -les_sgs_average spanwise)
 cli_error(les_3d_sgs_dz 1 "option -les_sgs_dz 0.1: a 3D grid has its own cell depth"
           -options_file ${OPTS}/scenes/taylor_green_3d.opts -method les -les_sgs smagorinsky -les_sgs_dz 0.1)
 cli_error(les_nz_2d 1 "option -les_nz 8: needs a 3D scene \\(-domain_lz\\)" ${LOCK} -les_nz 8)

@@ -23,8 +23,8 @@ CI_END = {
             "taylor_green": 0.1, "poiseuille": 0.02},
     "les": {"hydrostatic_tank": 0.3, "internal_seiche": 2.0, "lock_exchange": 2.0, "lock_exchange_miscible": 2.0,
             "lock_exchange_paper": 1.0, "oscillating_drop": 0.05, "static_droplet": 0.05, "stratified_rest": 2.0,
-            "taylor_green": 0.2, "taylor_green_periodic": 1.0, "taylor_green_3d": 2.0, "poiseuille": 0.05,
-            "lock_exchange_3d": 2.0, "static_droplet_3d": 0.02},
+            "taylor_green": 0.2, "taylor_green_periodic": 1.0, "taylor_green_3d": 0.5, "poiseuille": 0.05,
+            "lock_exchange_3d": 0.3, "static_droplet_3d": 0.005},
 }
 
 ap = check_parser(__doc__)

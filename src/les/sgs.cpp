@@ -71,6 +71,13 @@ PetscErrorCode Sgs::SetFromOptions(SgsModel model) {
   PetscCall(PetscOptionsBool("-les_sgs_van_driest", "Van Driest damping of Delta at no-slip walls", "",
                              van_driest, &van_driest, NULL));
   PetscCall(PetscOptionsReal("-les_sgs_aplus", "Van Driest constant A+", "", aplus, &aplus, NULL));
+  static const char *const averages[] = {"local", "spanwise"};
+  PetscCall(PetscOptionsEList("-les_sgs_average",
+                              "Average of the dynamic model's L M and M M: local (the test filter; default), "
+                              "spanwise (Lilly's mean along z, for a flow homogeneous in a periodic z: a "
+                              "spanwise-periodic lock exchange)",
+                              "", averages, 2, averages[spanwise ? 1 : 0], &average_, &average_set_));
+  spanwise = average_ == 1 ? PETSC_TRUE : PETSC_FALSE;
   PetscOptionsEnd();
   PetscCall(OptionRequireNonNegative("-les_sgs_cs", cs));
   PetscCall(OptionRequireNonNegative("-les_sgs_dz", dz));
@@ -89,7 +96,10 @@ PetscErrorCode Sgs::SetUp(const LesGrid &g, const Scene &s) {
   const double dzz = g.dim == 3 ? g.dz : dz > 0 ? dz : g.dx;
   delta_ = std::cbrt(g.dx * g.dy * dzz);
   nu_ = PetscMax(s.dense.nu, s.ambient.nu);
-  lilly_z_ = g.dim == 3 && g.periodic[2];
+  DcCheckInput(
+      !spanwise || (g.dim == 3 && g.periodic[2] && model_ == SgsModel::Dynamic),
+      "option -les_sgs_average spanwise: needs -les_sgs dynamic on a 3D grid with -bc_front periodic");
+  lilly_z_ = spanwise;
   const int nw = g.dim == 3 ? (int)NW3 : (int)NW;
   w_.assign(nw, nullptr);
   for (int k = 0; k < nw; ++k)

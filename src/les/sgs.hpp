@@ -10,9 +10,10 @@
 // same filter applied to the numerator and denominator (no homogeneous direction in a lock exchange).
 // Negative coefficients (backscatter) are kept but the total viscosity is clipped at zero: nu + nu_t >= 0.
 // In 3D (Apply3): the same with the nine-component strain, Delta = (dx dy dz)^(1/3), a 27-point test filter,
-// and Lilly's (1992) averaging of <L M> and <M M> along z, the homogeneous direction, when the front and back
-// sides are periodic (a spanwise-periodic lock exchange), the test filter's local average otherwise; Van
-// Driest damping by the nearest no-slip wall of six.
+// and, with -les_sgs_average spanwise, Lilly's (1992) averaging of <L M> and <M M> along z, the homogeneous
+// direction of a spanwise-periodic lock exchange (a periodic z is not homogeneous in general: the 3D
+// Taylor-Green vortex), the test filter's local average otherwise; Van Driest damping by the nearest no-slip
+// wall of six.
 // The model adds rho nu_t to the cell viscosity used by the viscous stress (momentum.hpp). "none" allocates
 // nothing.
 #pragma once
@@ -40,6 +41,7 @@ public:
   PetscReal CoefMean() const { return coef_mean_; } // mean (C_s D)^2 over the cells, last Apply
   PetscReal cs = 0.17, dz = 0, aplus = 26;
   PetscBool van_driest = PETSC_TRUE;
+  PetscBool spanwise = PETSC_FALSE; // -les_sgs_average spanwise
   // Velocity gradients of the strain rate: second-order compact, or the paper's fourth-order central
   // (staggered: (27 (a_{k+1} - a_k) - (a_{k+2} - a_{k-1})) / 24h). The pressure gradient stays second-order
   // compact on the MAC faces: the projection must make the velocity exactly solenoidal for the VOF.
@@ -62,6 +64,8 @@ private:
   PetscErrorCode AverageZ(const LesGrid &g, Vec a);
   PetscErrorCode Viscosity3(const LesGrid &g, const Vec Xl[3], Vec RHOl, Vec MUl);
   bool lilly_z_ = false;
+  PetscInt average_ = 0;
+  PetscBool average_set_ = PETSC_FALSE;
 };
 
 } // namespace dcflow

@@ -230,8 +230,10 @@ PetscErrorCode Case(const char *name, const PetscInt *nn, bool zper) {
   PetscCall(VecCopy(MUl, MU0l));
   Sgs sgs;
   PetscCall(PetscOptionsSetValue(NULL, "-les_sgs_van_driest", "0"));
+  if (zper) PetscCall(PetscOptionsSetValue(NULL, "-les_sgs_average", "spanwise")); // Lilly's z lines
   PetscCall(sgs.SetFromOptions(SgsModel::Dynamic));
   PetscCall(PetscOptionsClearValue(NULL, "-les_sgs_van_driest"));
+  PetscCall(PetscOptionsClearValue(NULL, "-les_sgs_average"));
   PetscCall(sgs.SetUp(g, s));
   PetscCall(g.FillVelocityGhosts3(X[0], X[1], X[2], Xl[0], Xl[1], Xl[2]));
   PetscCall(sgs.Apply3(g, Xl, RHOl, MUl));

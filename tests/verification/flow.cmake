@@ -95,10 +95,12 @@ dcflow_test(mpi2_les3d_ranks mpi2 ${DCTEST} ranks --dcflow ${DCFLOW} --mpiexec "
             --out ${CMAKE_CURRENT_BINARY_DIR}/les3d_ranks -- -options_file ${OPTS}/scenes/taylor_green_3d.opts
             -options_file ${OPTS}/methods/les.opts -les_nx 24 -les_ny 20 -les_nz 16 -t_end 3)
 # 1 and 2 ranks on the 3D lock exchange with the dynamic model (60 x 10 x 6 cells, t = 2 s): the interface, gravity
-# and Lilly's z average across the ranks' split. Measured: 2.6e-9 of the kinetic energy, the front identical.
+# and Lilly's z average (-les_sgs_average spanwise) across the ranks' split. Measured: 2.6e-9 of the kinetic
+# energy, the front identical.
 dcflow_test(mpi2_les3d_lock_ranks mpi2 ${DCTEST} ranks --dcflow ${DCFLOW} --mpiexec "${MPIRUN_STR}" --rtol 1e-6
             --out ${CMAKE_CURRENT_BINARY_DIR}/les3d_lock_ranks -- -options_file ${OPTS}/scenes/lock_exchange_3d.opts
-            -options_file ${OPTS}/methods/les.opts -les_nx 60 -les_ny 10 -les_nz 6 -t_end 2 -les_sgs dynamic)
+            -options_file ${OPTS}/methods/les.opts -les_nx 60 -les_ny 10 -les_nz 6 -t_end 2 -les_sgs dynamic
+            -les_sgs_average spanwise)
 # The implicit viscosity (-les_viscous implicit, the mom_ KSP) on a 3D grid against the 2D code's, in both planes.
 foreach(case lock_plane lock_plane_z)
   dcflow_test(verification_les3d_${case}_implicit "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_DIR}/check_les3d.py
