@@ -146,6 +146,7 @@ private:
   PetscErrorCode Properties(Vec F);
   PetscErrorCode CellCentred(Vec Out, int comp); // 0: u, 1: v (2: w) at cell centres from the ghosted faces
   PetscErrorCode Diagnose3(Diagnostics *d);
+  void SolverColumns(Diagnostics *d) const;
 };
 
 PetscErrorCode LesMethod::SetFromOptions() {
@@ -784,6 +785,12 @@ PetscErrorCode LesMethod::Diagnose(Diagnostics *d) {
               {"u_max", gmax[3]},
               {"p_max", pmax},
               {"div_max", gdiv}};
+  SolverColumns(d);
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
+// The columns of the solvers and models in use, after the fields' (2D and 3D alike).
+void LesMethod::SolverColumns(Diagnostics *d) const {
   if (s_.viscous_implicit) d->extra.emplace_back("mom_iterations", (PetscReal)mom_its_);
   if (phase_) d->extra.emplace_back("f_clip", phase_->clip);
   d->extra.emplace_back("ppe_pc_rebuilt", ppe_.Rebuilt() ? 1.0 : 0.0);
@@ -791,7 +798,6 @@ PetscErrorCode LesMethod::Diagnose(Diagnostics *d) {
     d->extra.emplace_back("nut_ratio_max", sgsm_.NutRatioMax());
     d->extra.emplace_back("sgs_coef_mean", sgsm_.CoefMean());
   }
-  PetscFunctionReturn(PETSC_SUCCESS);
 }
 
 // The front of a row of n cells of width h from x0 with fractions f: the largest x where f crosses 1/2 going
@@ -880,12 +886,7 @@ PetscErrorCode LesMethod::Diagnose3(Diagnostics *d) {
               {"u_max", gmx[1]},
               {"p_max", pmax},
               {"div_max", gmx[0]}};
-  if (phase_) d->extra.emplace_back("f_clip", phase_->clip);
-  d->extra.emplace_back("ppe_pc_rebuilt", ppe_.Rebuilt() ? 1.0 : 0.0);
-  if (sgsm_.Model() != SgsModel::None) {
-    d->extra.emplace_back("nut_ratio_max", sgsm_.NutRatioMax());
-    d->extra.emplace_back("sgs_coef_mean", sgsm_.CoefMean());
-  }
+  SolverColumns(d);
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
