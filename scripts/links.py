@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Every link of the repository's Markdown that points into the repository resolves (a ctest).
 
-  scripts/links.py [FILE.md ...]    default: README.md, docs/*.md, bench/README.md
+  scripts/links.py [FILE.md ...]    default: README.md, docs/*.md, bench/*.md
 
 A link [text](target) whose target is not a URL (no scheme) must name a file or folder that exists, relative to
 the Markdown file, and must not leave the repository; so must a path in backticks that starts at one of the
@@ -16,8 +16,8 @@ import glob, os, re, subprocess, sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TOP = ("src/", "tests/", "bench/", "petsc_options/", "scripts/", "docs/", ".ci/")
-files = [os.path.abspath(f) for f in sys.argv[1:]] or [os.path.join(ROOT, "README.md"), os.path.join(ROOT, "bench", "README.md")] + sorted(
-    glob.glob(os.path.join(ROOT, "docs", "*.md")))
+files = [os.path.abspath(f) for f in sys.argv[1:]] or [os.path.join(ROOT, "README.md")] + sorted(
+    glob.glob(os.path.join(ROOT, "docs", "*.md")) + glob.glob(os.path.join(ROOT, "bench", "*.md")))
 
 def tracked_paths():
     """The files git tracks and their folders, relative to ROOT; None outside a git work tree."""

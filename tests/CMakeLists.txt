@@ -138,6 +138,10 @@ cli_error(les_sgs_average_2d 1 "option -les_sgs_average spanwise: needs -les_sgs
 cli_error(les_3d_sgs_dz 1 "option -les_sgs_dz 0.1: a 3D grid has its own cell depth"
           -options_file ${OPTS}/scenes/taylor_green_3d.opts -method les -les_sgs smagorinsky -les_sgs_dz 0.1)
 cli_error(les_nz_2d 1 "option -les_nz 8: needs a 3D scene \\(-domain_lz\\)" ${LOCK} -les_nz 8)
+cli_error(region_perturb_2d 1 "option -dense_region_perturb: needs a 3D scene \\(-domain_lz\\)" ${LOCK}
+          -dense_region_perturb 0.004)
+cli_error(region_perturb_past_wall 1 "option -dense_region_perturb: 0.5 moves a face of the box x 0..0.3 past a side"
+          -options_file ${OPTS}/scenes/lock_exchange_3d.opts -dense_region_perturb 0.5)
 cli_error(les_nz_zero 1 "option -les_nz: 0 must be >= 1" -options_file ${OPTS}/scenes/taylor_green_3d.opts
           -method les -les_nz 0)
 cli_error(ellipse_count 1 "option -dense_ellipse: needs 4 numbers per ellipse cx,cy,rx,ry \\(got 3 numbers\\)"

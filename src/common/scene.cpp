@@ -17,15 +17,51 @@ const char *SideName(int side) {
   return side_names[side];
 }
 
+namespace {
+// The perturbed gate: a sum of spanwise modes cos(2 pi m z / lz + phi_m), m = 1..kGateModes. A lock
+// exchange with a flat gate on a periodic span stays two-dimensional to round-off (the lobes and clefts of
+// its head grow from a disturbance; Haertel et al. 2000 and Cantero et al. 2007 start theirs from small
+// random ones): modes of equal amplitude let the head's own instability pick the wavelength.
+constexpr int kGateModes = 8;
+double GateSum(double z, double lz) {
+  // Phases from a fixed linear congruential sequence (Numerical Recipes' constants): reproducible, and
+  // independent of the decomposition.
+  unsigned long long r = 20070524ULL;
+  double s = 0;
+  for (int m = 1; m <= kGateModes; ++m) {
+    r = (1664525ULL * r + 1013904223ULL) % 4294967296ULL;
+    s += std::cos(2 * M_PI * m * z / lz + 2 * M_PI * (double)r / 4294967296.0);
+  }
+  return s;
+}
+double GateNorm(double lz) {
+  double peak = 0;
+  for (int q = 0; q < 4096; ++q) peak = std::fmax(peak, std::fabs(GateSum((q + 0.5) * lz / 4096, lz)));
+  return peak;
+}
+} // namespace
+
+PetscReal Scene::GateShape(PetscReal z) const {
+  static thread_local double norm_lz = -1, norm = 1;
+  if (norm_lz != lz) norm = GateNorm(lz), norm_lz = lz;
+  return GateSum(z, lz) / norm;
+}
+
 bool Scene::InDense(PetscReal x, PetscReal y, PetscReal z) const {
   // Across a periodic pair of sides a shape wraps: the point's images one period away count too.
   const int ni = PeriodicX() ? 1 : 0, nj = PeriodicY() ? 1 : 0, nk = PeriodicZ() ? 1 : 0;
+  const PetscReal shift = region_perturb > 0 ? region_perturb * GateShape(z) : 0;
   for (int dk = -nk; dk <= nk; ++dk)
     for (int dj = -nj; dj <= nj; ++dj)
       for (int di = -ni; di <= ni; ++di) {
         const PetscReal xi = x + di * lx, yj = y + dj * ly, zk = z + dk * lz;
-        for (const auto &b : dense_regions)
+        for (auto b : dense_regions) {
+          if (shift != 0) {
+            if (b.x0 > 0) b.x0 += shift; // a face on the domain's side stays there
+            if (b.x1 < lx) b.x1 += shift;
+          }
           if (b.Contains(xi, yj, zk)) return true;
+        }
         for (const auto &c : dense_circles)
           if (c.Contains(xi, yj, zk)) return true;
       }
@@ -55,10 +91,11 @@ PetscErrorCode SceneFromOptions(Scene *s) {
             set_H = PETSC_FALSE;
   PetscInt bc[6] = {0, 0, 0, 0, 0, 0}, flow = 0;
   PetscBool set_lz = PETSC_FALSE, set_bc[6] = {};
-  PetscBool set_u0 = PETSC_FALSE;
+  PetscBool set_u0 = PETSC_FALSE, set_perturb = PETSC_FALSE;
   PetscReal H = 0;
   PetscFunctionBeginUser;
   for (const char *o : reals) PetscCall(OptionCheckReal(o));
+  PetscCall(OptionCheckReal("-dense_region_perturb"));
   PetscCall(OptionCheckRealArray("-dense_region"));
   PetscCall(OptionCheckRealArray("-dense_circle"));
   PetscCall(OptionCheckRealArray("-dense_ellipse"));
@@ -109,6 +146,12 @@ PetscErrorCode SceneFromOptions(Scene *s) {
                        "Box(es) of dense fluid x0,y0,x1,y1[,...] [m]; in 3D x0,y0,z0,x1,y1,z1[,...], or "
                        "one x0,y0,x1,y1 through the whole depth",
                        region, 0, &nregion, &set_region));
+  PetscCall(PetscOptionsReal(
+      "-dense_region_perturb",
+      "3D: the x faces of the -dense_region boxes inside the domain (a lock's gate) moved along x by up to "
+      "this [m], a sum of the first 8 spanwise modes with fixed pseudo-random phases: seeds the head's lobes "
+      "and clefts (0: flat)",
+      "", s->region_perturb, &s->region_perturb, &set_perturb));
   PetscCall(
       OptionsRealArray(PetscOptionsObject, "-dense_circle",
                        "Disc(s) of dense fluid cx,cy,r[,...] [m]; in 3D spheres cx,cy,cz,r[,...], or one "
@@ -247,6 +290,22 @@ PetscErrorCode SceneFromOptions(Scene *s) {
       s->dense_regions.push_back(b);
     }
   }
+  if (set_perturb) {
+    PetscCall(OptionRequireNonNegative("-dense_region_perturb", s->region_perturb));
+    DcCheckInput(s->ThreeD(), "option -dense_region_perturb: needs a 3D scene (-domain_lz)");
+    DcCheckInput(set_region,
+                 "option -dense_region_perturb: needs -dense_region (the boxes whose faces it moves)");
+    for (const auto &b : s->dense_regions) {
+      // The moved faces stay inside the domain and keep the box's x0 < x1.
+      const PetscReal lo = b.x0 > 0 ? b.x0 : -HUGE_VAL, hi = b.x1 < s->lx ? b.x1 : HUGE_VAL;
+      DcCheckInput(
+          (lo == -HUGE_VAL || lo >= s->region_perturb) &&
+              (hi == HUGE_VAL || hi + s->region_perturb <= s->lx) && b.x1 - b.x0 > 2 * s->region_perturb,
+          "option -dense_region_perturb: %.6g moves a face of the box x %.6g..%.6g past a side of the "
+          "domain or past the box's other face",
+          (double)s->region_perturb, (double)b.x0, (double)b.x1);
+    }
+  }
 
   if (s->initial_flow == Scene::InitialFlow::TaylorGreen) {
     DcCheckInput(
@@ -375,6 +434,7 @@ void SceneDefine(const Scene &s, Definition *d) {
   d->Add("-diffusion_kappa", s.kappa);
   d->Add("-initial_flow", flow_names[(int)s.initial_flow]);
   d->Add("-initial_flow_u0", s.initial_u0);
+  if (s.region_perturb > 0) d->Add("-dense_region_perturb", s.region_perturb); // absent: a flat gate
   d->Add("-length_scale", s.H);
 }
 

@@ -60,6 +60,12 @@ struct Scene {
   // solution whose kinetic energy decays as exp(-4 pi^2 nu t / L^2)).
   enum class InitialFlow { None, TaylorGreen } initial_flow = InitialFlow::None;
   PetscReal initial_u0 = 0;
+  // -dense_region_perturb [m], 3D: the x faces of the boxes that lie inside the domain (a lock's gate) move
+  // along x by region_perturb * GateShape(z). 0: flat faces.
+  PetscReal region_perturb = 0;
+  // A spanwise shape of largest magnitude 1 and mean 0 over the depth: spanwise Fourier modes 1..8 of equal
+  // amplitude and fixed pseudo-random phases (the same on every machine and rank count).
+  PetscReal GateShape(PetscReal z) const;
 
   // Derived scales (docs/design.md): H, g' = g (rho_d - rho_a)/rho_a (g for a void ambient), t0 = sqrt(H/g');
   // dam-break scales (ambient >= 100x lighter): column width a, T = t sqrt(2 g / a).

@@ -38,6 +38,13 @@ Cases:
   lock        The 3D lock exchange (scenes/lock_exchange_3d.opts) on 100 x 10 x 6 cells to t = 5 s: the front's
               Froude number U / sqrt(g'H) in [0.40, 0.50] (Benjamin 1968's energy-conserving 0.5; the no-slip
               floor's DNS 0.407, Haertel et al. 2000), the dense mass kept to 1e-9, f in [0, 1] up to round-off.
+  gate        The lock's gate perturbed along the span (-dense_region_perturb 0.02 on 60 x 20 x 10 cells of
+              1 cm, the channel 0.6 m long and 0.1 m wide): each z column's dense volume per row puts the gate at
+              0.3 m + 0.02 m times the documented shape (spanwise modes 1..8 of equal amplitude, phases from the
+              linear congruential sequence of Numerical Recipes seeded 20070524, scaled to a largest magnitude
+              of 1; evaluated here apart from the code), averaged over the column's 16 sample planes, to 0.05
+              of a cell; the dense volume that of the flat lock to 1e-3 (the modes' mean is 0); the flat gate
+              (no option) puts every column at 0.3 m. A shape dropped, halved or not periodic fails it.
   drop        The static drop in 3D (scenes/static_droplet_3d.opts: a sphere of D = 0.8, sigma = 1, La = 12000)
               on 32^3 cells to t = 0.2 s: the Laplace jump (mean p where f > 0.999 less the mean where f <
               0.001) within 2 % of 2 sigma / R = 5 (measured -0.54 %; a wrong sign or factor in the mean
@@ -166,6 +173,38 @@ def case_lock(a):
           f"lock: f in [{d['f_min'].min():.2e}, {d['f_max'].max():.6f}]")
 
 
+def gate_shape(z, lz):
+    """-dense_region_perturb's spanwise shape (src/common/scene.cpp, Scene::GateShape), from its description."""
+    def raw(z):
+        r, s = 20070524, np.zeros_like(z)
+        for m in range(1, 9):
+            r = (1664525 * r + 1013904223) % 4294967296
+            s = s + np.cos(2 * np.pi * m * z / lz + 2 * np.pi * r / 4294967296.0)
+        return s
+    return raw(z) / np.abs(raw((np.arange(4096) + 0.5) * lz / 4096)).max()
+
+
+def case_gate(a):
+    base = ["-options_file", os.path.join(OPTS, "scenes", "lock_exchange_3d.opts"),
+            "-options_file", os.path.join(OPTS, "methods", "les.opts"), "-domain_lx", "0.6", "-les_nx", "60",
+            "-les_ny", "20", "-les_nz", "10", "-t_end", "1e-3", "-output_every", "1"]
+    dx, lz, nz, amp = 0.01, 0.1, 10, 0.02
+    z = (np.arange(nz)[:, None] + (np.arange(16)[None, :] + 0.5) / 16) * lz / nz
+    expected = 0.3 + amp * gate_shape(z, lz).mean(axis=1)
+    for name, opts, want in (("gate", ["-dense_region_perturb", repr(amp)], expected),
+                             ("gate_flat", [], np.full(nz, 0.3))):
+        out, _ = run(a, name, base + opts)
+        with h5py.File(os.path.join(out, "snap_00000.h5"), "r") as h:
+            f = np.asarray(h["f"])  # (nz, ny, nx)
+        x_gate = f.sum(axis=2) * dx  # per (z, y): the dense length of the row
+        err = np.abs(x_gate - want[:, None]).max() / dx
+        check(err <= 0.05, f"{name}: each column's gate at 0.3 m + {amp if opts else 0} m x the shape, to "
+                           f"{err:.3f} of a cell (bound 0.05); the gate spans {x_gate.min():.4f}..{x_gate.max():.4f} m")
+        vol = f.sum() * dx ** 3
+        check(abs(vol / (0.3 * 0.2 * 0.1) - 1) <= 1e-3, f"{name}: dense volume {vol:.6e} m^3, "
+                                                           f"{abs(vol / 0.006 - 1):.1e} from the flat lock's")
+
+
 def case_drop(a):
     out, d = run(a, "drop", ["-options_file", os.path.join(OPTS, "scenes", "static_droplet_3d.opts"),
                              "-options_file", os.path.join(OPTS, "methods", "les.opts"), "-les_nx", "32", "-les_ny",
@@ -232,7 +271,7 @@ def main():
     p.add_argument("mpiexec")
     p.add_argument("out")
     p.add_argument("--case", required=True, choices=["plane", "decay", "transition", "lock_plane", "lock_plane_z",
-                                                       "lock", "drop", "pfmg"])
+                                                       "lock", "gate", "drop", "pfmg"])
     p.add_argument("-n", type=int, default=2)
     argv = sys.argv[1:]
     k = argv.index("--") if "--" in argv else len(argv)  # what follows '--' goes to every run
@@ -240,7 +279,7 @@ def main():
     a.extra = argv[k + 1:]
     os.makedirs(a.out, exist_ok=True)
     {"plane": case_plane, "decay": case_decay, "transition": case_transition, "lock_plane": case_lock_plane,
-     "lock_plane_z": case_lock_plane_z, "lock": case_lock, "drop": case_drop, "pfmg": case_pfmg}[a.case](a)
+     "lock_plane_z": case_lock_plane_z, "lock": case_lock, "gate": case_gate, "drop": case_drop, "pfmg": case_pfmg}[a.case](a)
     print(f"{len(passes)} passed, {len(failures)} failed")
     sys.exit(1 if failures else 0)
 
