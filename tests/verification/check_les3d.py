@@ -44,7 +44,7 @@ Cases:
               linear congruential sequence of Numerical Recipes seeded 20070524, scaled to a largest magnitude
               of 1; evaluated here apart from the code), averaged over the column's 16 sample planes, to 0.05
               of a cell; the dense volume that of the flat lock to 1e-3 (the modes' mean is 0); the flat gate
-              (no option) puts every column at 0.3 m. A shape dropped, halved or not periodic fails it.
+              (-dense_region_perturb 0) puts every column at 0.3 m. A shape dropped, halved or not periodic fails it.
   drop        The static drop in 3D (scenes/static_droplet_3d.opts: a sphere of D = 0.8, sigma = 1, La = 12000)
               on 32^3 cells to t = 0.2 s: the Laplace jump (mean p where f > 0.999 less the mean where f <
               0.001) within 2 % of 2 sigma / R = 5 (measured -0.54 %; a wrong sign or factor in the mean
@@ -192,7 +192,7 @@ def case_gate(a):
     z = (np.arange(nz)[:, None] + (np.arange(16)[None, :] + 0.5) / 16) * lz / nz
     expected = 0.3 + amp * gate_shape(z, lz).mean(axis=1)
     for name, opts, want in (("gate", ["-dense_region_perturb", repr(amp)], expected),
-                             ("gate_flat", [], np.full(nz, 0.3))):
+                             ("gate_flat", ["-dense_region_perturb", "0"], np.full(nz, 0.3))):
         out, _ = run(a, name, base + opts)
         with h5py.File(os.path.join(out, "snap_00000.h5"), "r") as h:
             f = np.asarray(h["f"])  # (nz, ny, nx)
