@@ -25,7 +25,7 @@ methods/sph.opts (ISPH: assembled PPE, adaptive dt). The solver and scheme choic
                 50 steps, with the stratification's hydrostatic pressure out of the PPE and shifting); not yet
                 in results/accuracy_cost.*
   sph_paper_literal  the paper's ISPH as written (with methods/sph_paper_literal.opts: g on every particle, no
-                shifting; the rows labelled so were run as sph_paper.opts before 2026-12-14, the same options)
+                shifting)
 All three take 600 000 steps to the lock exchange's t = 12 s, so their lock runs are only --explicit-lock.
 The ISPH's own solver and step choices run on the default spacings (--sph-lock, --sph-dam):
   sph_icc       the PPE with CG + block-Jacobi ICC (solvers/ppe_bjacobi_icc.opts): a cheap set-up, more
