@@ -42,9 +42,12 @@ double GateNorm(double lz) {
 } // namespace
 
 PetscReal Scene::GateShape(PetscReal z) const {
-  static thread_local double norm_lz = -1, norm = 1;
+  // Kept for the last depth and z: a cell's volume fraction samples 16 x 16 points of one z plane in a row
+  // (VofBoxFraction3), and eight cosines at each of a million cells' 4096 samples cost minutes.
+  static thread_local double norm_lz = -1, norm = 1, last_lz = -1, last_z = 0, last = 0;
   if (norm_lz != lz) norm = GateNorm(lz), norm_lz = lz;
-  return GateSum(z, lz) / norm;
+  if (last_lz != lz || last_z != z) last = GateSum(z, lz) / norm, last_lz = lz, last_z = z;
+  return last;
 }
 
 bool Scene::InDense(PetscReal x, PetscReal y, PetscReal z) const {
