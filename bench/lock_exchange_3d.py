@@ -109,7 +109,10 @@ for name, n, opts in cases:
     g = s["grid"]
     r = {"case": name, "dim": 3 if name.startswith("3d") else 2, "grid": f"{g['nx']}x{g['ny']}" +
          (f"x{g['nz']}" if "nz" in g else ""), "cells": s["cells"], "ranks": s["ranks"], "steps": s["steps"],
-         "wall_s": s["wall_s"], "core_us_per_cell_step": 1e6 * s["wall_s"] * s["ranks"] / (s["cells"] * s["steps"]),
+         # the time loop's cost per cell-step: the rows' wall clock from the first row (after the set-up) to the last
+         "wall_s": s["wall_s"], "setup_s": float(d[0]["wall_s"]),
+         "core_us_per_cell_step": 1e6 * (float(d[-1]["wall_s"]) - float(d[0]["wall_s"])) * s["ranks"]
+         / (s["cells"] * s["steps"]),
          "front_fr": s.get("front_fr") or float("nan"), "nose_fr": s.get("nose_fr") or float("nan"),
          "t": np.array([float(q["t_over_t0"]) for q in d]), "front": np.array([float(q["front_x"]) / H for q in d]),
          "nose": np.array([float(q["nose_x"]) / H for q in d]), "out": out, "dx": g["dx"]}
@@ -126,7 +129,7 @@ for name, n, opts in cases:
 
 machine = machine_line()
 res = results_path("lock_exchange_3d", a.tag)
-keys = ["case", "grid", "cells", "ranks", "steps", "wall_s", "core_us_per_cell_step", "front_fr", "nose_fr", "fr_err",
+keys = ["case", "grid", "cells", "ranks", "steps", "wall_s", "setup_s", "core_us_per_cell_step", "front_fr", "nose_fr", "fr_err",
         "spread_over_H", "lobes"]
 write_csv(res + ".csv", [{k: r[k] for k in keys} for r in runs],
           [f"machine: {machine}", f"command: bench/lock_exchange_3d.py {' '.join(argv)}",
@@ -138,11 +141,11 @@ with open(res + ".md", "w") as f:
             f"(nu = {nu:.4g} m^2/s), sigma = {a.sigma:g} N/m, {a.lx:g} m long, 3D runs {a.lz:g} m wide with the "
             f"gate perturbed by {a.perturb:g} m" + (f"; `{' '.join(extra)}`" if extra else "") +
             f". Reference: Fr = {FR_DNS} (Haertel, Meiburg & Necker 2000, DNS, no-slip floor, Gr = 1.5e6).\n\n")
-    f.write("| run | grid | cells | steps | wall [s] | core-us / cell-step | Fr bottom row | Fr lobe tip | "
-            "against 0.407 | front spread / H | lobes |\n|---|---|---|---|---|---|---|---|---|---|---|\n")
+    f.write("| run | grid | cells | steps | wall [s] | of which set-up [s] | core-us / cell-step | Fr bottom row | "
+            "Fr lobe tip | against 0.407 | front spread / H | lobes |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n")
     for r in runs:
         three = r["dim"] == 3
-        f.write(f"| {r['case']} | {r['grid']} | {r['cells']} | {r['steps']} | {r['wall_s']:.0f} | "
+        f.write(f"| {r['case']} | {r['grid']} | {r['cells']} | {r['steps']} | {r['wall_s']:.0f} | {r['setup_s']:.0f} | "
                 f"{r['core_us_per_cell_step']:.2f} | {r['front_fr']:.4f} | {r['nose_fr']:.4f} | "
                 f"{100 * r['fr_err']:+.1f} % | {r['spread_over_H']:.3f} | {r['lobes'] if three else '-'} |\n"
                 .replace("| nan |", "| - |"))
