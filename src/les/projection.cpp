@@ -32,18 +32,24 @@ PetscErrorCode Projection::SetUp(const LesGrid &g, Vec RHOl) {
   PetscCall(LogEvent("PPEAssemble", &ev_asm_));
   PetscCall(LogEvent("PPESolve", &ev_solve_));
   // hypre's structured multigrid (-ppe_pc_type pfmg | smg) takes the operator as a hypre struct matrix, which
-  // PETSc 3.18 builds from a 3D DMDA without periodic sides only; on the 3D lock exchange with walls the runs
-  // under it (GMRES; CG stops as indefinite on the singular operator) move the front 13 % from BoomerAMG's at
-  // the same tolerance, so the matrix it builds is not this operator yet: refused until it is.
+  // PETSc 3.18 builds from a 3D DMDA without periodic sides only.
   char pc[64] = "";
   PetscBool pc_set;
   PetscCall(PetscOptionsGetString(NULL, "ppe_", "-pc_type", pc, sizeof pc, &pc_set));
-  DcCheckInput(
-      !pc_set || (std::strcmp(pc, PCPFMG) && std::strcmp(pc, PCSMG)),
-      "option -ppe_pc_type %s: hypre's structured multigrid is not available for the VOF-LES pressure yet "
-      "(use -ppe_pc_type hypre, gamg, or mg in 2D)",
-      pc);
+  struct_ = pc_set && (!std::strcmp(pc, PCPFMG) || !std::strcmp(pc, PCSMG));
+  if (struct_) {
+    DcCheckInput(g.dim == 3,
+                 "option -ppe_pc_type %s: hypre's structured multigrid takes a 3D grid in PETSc 3.18 (in 2D: "
+                 "-ppe_pc_type hypre, gamg or mg)",
+                 pc);
+    DcCheckInput(!g.periodic[0] && !g.periodic[1] && !g.periodic[2],
+                 "option -ppe_pc_type %s: PETSc 3.18's hypre struct matrix has no periodic sides (use "
+                 "-ppe_pc_type hypre or gamg)",
+                 pc);
+    PetscCall(DMSetMatType(g.dap, MATHYPRESTRUCT));
+  }
   PetscCall(DMCreateMatrix(g.dap, &A_));
+  if (struct_) PetscCall(DMSetMatType(g.dap, MATAIJ));
   PetscCall(DMCreateLocalVector(g.da, &rho_pc_));
   PetscCall(DMCreateGlobalVector(g.dap, &b_));
   PetscCall(VecDuplicate(b_, &x_));
@@ -240,8 +246,11 @@ PetscErrorCode Projection::Assemble3(const LesGrid &g, Vec RHOl) {
           }
         col[m] = row, val[m++] = diag;
         // Added, not inserted: a periodic direction of one or two cells names the same column twice (its
-        // neighbours either side are one cell, or the cell itself), and each must count.
-        PetscCall(MatSetValuesStencil(A_, 1, &row, m, col, val, ADD_VALUES));
+        // neighbours either side are one cell, or the cell itself), and each must count. A hypre struct
+        // matrix is inserted: PETSc 3.18's MatZeroEntries on it clears only the ghost layer (it asks hypre to
+        // clear outside the box), so each assembly added would add to the last (twice the operator on the
+        // second step); it has no periodic side, so no column comes twice.
+        PetscCall(MatSetValuesStencil(A_, 1, &row, m, col, val, struct_ ? INSERT_VALUES : ADD_VALUES));
       }
   PetscCall(DMDAVecRestoreArrayRead(g.da, RHOl, &rho));
   PetscCall(MatAssemblyBegin(A_, MAT_FINAL_ASSEMBLY));

@@ -46,6 +46,7 @@ private:
   PetscBool reuse_ = PETSC_TRUE;
   PetscReal growth_ = 1.5;
   bool have_pc_ = false, rebuild_next_ = false, rebuilt_ = false;
+  bool struct_ = false; // the operator is a hypre struct matrix (-ppe_pc_type pfmg | smg)
   PetscInt base_its_ = 0, rebuilds_ = 0;
 
 public:

@@ -53,9 +53,12 @@ Cases:
               drop has 2e-7. The heights' curvature spreads by +-2 % over the interfacial cells (4.91..5.09
               at R / h = 12.8, the same with 160^3 samples of the initial fractions instead of 64^3), and
               that imbalance drives the currents; the bound records the present state, not a target.
-  pfmg        -ppe_pc_type pfmg and smg (hypre's structured multigrid) refused in one line, with no results:
-              PETSc 3.18's hypre struct matrix, built from the pressure DMDA, did not reproduce the assembled
-              operator (the lock exchange's front 13 % off BoomerAMG's at the same tolerance).
+  pfmg        hypre's structured multigrid (-ppe_pc_type pfmg, smg on a hypre struct matrix) on the 3D lock
+              exchange walled on every side (60 x 10 x 6, t = 2 s): the front, kinetic energy and mass of every row
+              BoomerAMG's to 1e-6 (the solves' tolerance; measured identical to 8 digits). PETSc 3.18's
+              MatZeroEntries on that matrix clears only its ghost layer, so an assembly added to it doubles the
+              operator on the second step: the front then runs 13 % off. Refused in one line with a periodic side
+              and in 2D, where PETSc 3.18 builds no struct matrix.
 Prints each check; exits 1 on any failure.
 """
 import argparse, csv, json, os, shlex, shutil, subprocess, sys
@@ -222,18 +225,33 @@ def case_drop(a):
 
 
 def case_pfmg(a):
+    walled = ["-options_file", os.path.join(OPTS, "scenes", "lock_exchange_3d.opts"), "-options_file",
+              os.path.join(OPTS, "methods", "les.opts"), "-les_nx", "60", "-les_ny", "10", "-les_nz", "6",
+              "-t_end", "2", "-bc_front", "wall", "-bc_back", "wall"]
+    _, ref = run(a, "pfmg_hypre", walled)
     for pc in ("pfmg", "smg"):
-        out = os.path.join(a.out, f"pfmg_{pc}")
+        _, d = run(a, f"pfmg_{pc}", walled + ["-ppe_pc_type", pc])
+        for k in ("front_x", "kinetic_energy", "mass_dense"):
+            err = np.abs(d[k] - ref[k]).max() / np.abs(ref[k]).max()
+            check(len(d[k]) == len(ref[k]) and err <= 1e-6,
+                  f"pfmg: {k} under -ppe_pc_type {pc} = BoomerAMG's to {err:.1e} (bound 1e-6, the solves' "
+                  f"tolerance)")
+        check(d["ppe_iterations"].max() < 100, f"pfmg: {pc} at most {d['ppe_iterations'].max():.0f} iterations "
+                                                "a step")
+    # Where PETSc 3.18 builds no struct matrix: refused in one line, no results.
+    for name, opts, want in (("periodic", ["-options_file", os.path.join(OPTS, "scenes", "lock_exchange_3d.opts")],
+                              "has no periodic sides"),
+                             ("2d", ["-options_file", os.path.join(OPTS, "scenes", "lock_exchange.opts")],
+                              "takes a 3D grid")):
+        out = os.path.join(a.out, f"pfmg_{name}")
         shutil.rmtree(out, ignore_errors=True)
-        cmd = shlex.split(a.mpiexec) + ["-n", str(a.n), a.dcflow, "-options_file",
-                                        os.path.join(OPTS, "scenes", "lock_exchange_3d.opts"), "-options_file",
-                                        os.path.join(OPTS, "methods", "les.opts"), "-bc_front", "wall", "-bc_back",
-                                        "wall", "-ppe_pc_type", pc, "-output_dir", out]
+        cmd = shlex.split(a.mpiexec) + ["-n", str(a.n), a.dcflow] + opts + [
+            "-options_file", os.path.join(OPTS, "methods", "les.opts"), "-ppe_pc_type", "pfmg", "-output_dir", out]
         p = subprocess.run(cmd, capture_output=True, text=True)
         errors = [l for l in p.stderr.splitlines() if l.startswith("dcflow: error:")]
-        check(p.returncode == 1 and len(errors) == 1 and f"-ppe_pc_type {pc}" in errors[0]
+        check(p.returncode == 1 and len(errors) == 1 and want in errors[0]
               and not os.path.exists(os.path.join(out, "diagnostics.csv")),
-              f"pfmg: -ppe_pc_type {pc} refused in one line, no results (exit {p.returncode}: {errors[:1]})")
+              f"pfmg: {name}: refused in one line, no results (exit {p.returncode}: {errors[:1]})")
 
 
 def case_decay(a):
