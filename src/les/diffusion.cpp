@@ -17,14 +17,19 @@ public:
   }
   PetscErrorCode StableDt(LesState &s, DtLimit *lim) override {
     const double k = s.scene->kappa;
-    if (k > 0) lim->Min(0.25 / (k * (1 / (s.g.dx * s.g.dx) + 1 / (s.g.dy * s.g.dy))), "diffusion");
+    const double z = s.g.dim == 3 ? 1 / (s.g.dz * s.g.dz) : 0;
+    if (k > 0) lim->Min(0.25 / (k * (1 / (s.g.dx * s.g.dx) + 1 / (s.g.dy * s.g.dy) + z)), "diffusion");
     return PETSC_SUCCESS;
   }
   PetscErrorCode Transport(LesState &s, PetscReal dt) override {
     PetscFunctionBeginUser;
     PetscCall(PetscLogEventBegin(ev_, 0, 0, 0, 0));
     PetscCall(VecCopy(F, Fnew));
-    PetscCall(ScalarAdvectDiffuse(s.g, Fnew, Fl, W, s.Ul, s.Vl, s.scene->kappa, dt, s.parity));
+    if (s.g.dim == 3) {
+      const Vec Xl[3] = {s.Ul, s.Vl, s.Wl};
+      PetscCall(ScalarAdvectDiffuse3(s.g, Fnew, Fl, W, Xl, s.scene->kappa, dt, s.parity));
+    } else
+      PetscCall(ScalarAdvectDiffuse(s.g, Fnew, Fl, W, s.Ul, s.Vl, s.scene->kappa, dt, s.parity));
     PetscCall(PetscLogEventEnd(ev_, 0, 0, 0, 0));
     PetscFunctionReturn(PETSC_SUCCESS);
   }

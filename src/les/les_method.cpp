@@ -241,12 +241,7 @@ PetscErrorCode LesMethod::SetUp(const Scene &scene) {
                  "option -bc_%s %s: method les provides wall, slip and outflow (an open free surface is the "
                  "interface with a light ambient fluid, e.g. air)",
                  SideName(k), BcName(scene.bc[k]));
-  if (scene.ThreeD()) { // what runs in 3D so far (docs/design.md)
-    for (const auto &e : scene.effects.Names())
-      DcCheckInput(e == "viscosity" || e == "gravity" || e == "interface" || e == "surface_tension",
-                   "option -effects %s: effect %s of method les runs 2D scenes so far (in 3D: gravity, "
-                   "viscosity, interface, surface_tension)",
-                   scene.effects.Joined().c_str(), e.c_str());
+  if (scene.ThreeD()) { // what runs in 3D so far (docs/design.md): every effect; not these
     DcCheckInput(s_.vof_normal == 0 || !scene.effects.Has("interface"),
                  "option -les_vof_normal %s: the 3D interface has Youngs' normal so far",
                  normal_names[s_.vof_normal]);

@@ -44,7 +44,75 @@ PetscErrorCode Sweep(const LesGrid &g, Vec C, Vec Cl, Vec C0, Vec Vel, PetscReal
   PetscFunctionReturn(PETSC_SUCCESS);
 }
 
+// The 3D sweep along dir over flat ghosted arrays (strides st): the 2D sweep's flux and divergence
+// correction.
+PetscErrorCode Sweep3(const LesGrid &g, Vec C, Vec Cl, Vec C0, Vec Vel, PetscReal dt, int dir) {
+  const PetscScalar *a, *c0, *vel;
+  PetscScalar *an;
+  PetscInt gxs, gys, gzs, gxm, gym;
+  PetscFunctionBeginUser;
+  PetscCall(g.FillScalarGhosts(C, Cl));
+  PetscCall(DMDAGetGhostCorners(g.da, &gxs, &gys, &gzs, &gxm, &gym, NULL));
+  const PetscInt st[3] = {1, gxm, gxm * gym}, sd = st[dir];
+  PetscCall(VecGetArrayRead(Cl, &a));
+  PetscCall(VecGetArrayRead(C0, &c0));
+  PetscCall(VecGetArrayRead(Vel, &vel));
+  PetscCall(VecGetArray(C, &an));
+  const double h = dir == 0 ? g.dx : dir == 1 ? g.dy : g.dz;
+  auto flux = [&](PetscInt q) { // through the low face of ghosted cell q, in cell-volume units
+    const double cf = vel[q] * dt / h;
+    return cf == 0 ? 0.0 : cf * TvdFace(cf, a[q - 2 * sd], a[q - sd], a[q], a[q + sd]);
+  };
+  PetscInt n = 0;
+  for (PetscInt k = g.zs; k < g.zs + g.zm; ++k)
+    for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
+      for (PetscInt i = g.xs; i < g.xs + g.xm; ++i, ++n) {
+        const PetscInt q = (i - gxs) + (j - gys) * st[1] + (k - gzs) * st[2];
+        const double div = (vel[q + sd] - vel[q]) * dt / h;
+        an[n] = std::clamp(a[q] - (flux(q + sd) - flux(q)) + c0[n] * div, 0.0, 1.0);
+      }
+  PetscCall(VecRestoreArray(C, &an));
+  PetscCall(VecRestoreArrayRead(Vel, &vel));
+  PetscCall(VecRestoreArrayRead(C0, &c0));
+  PetscCall(VecRestoreArrayRead(Cl, &a));
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
+
 } // namespace
+
+PetscErrorCode ScalarAdvectDiffuse3(const LesGrid &g, Vec C, Vec Cl, Vec C0, const Vec Xl[3], PetscReal kappa,
+                                    PetscReal dt, PetscInt parity) {
+  PetscFunctionBeginUser;
+  PetscCall(VecCopy(C, C0));
+  // The VOF's four orders (vof.cpp, VofAdvect3): y last on even parities and first on odd ones, x and z
+  // taking turns first, so that a flow in the x-y or the z-y plane of a one-cell-deep grid is the 2D run.
+  static const int order[4][3] = {{0, 2, 1}, {1, 2, 0}, {2, 0, 1}, {1, 0, 2}};
+  for (int d : order[parity % 4]) PetscCall(Sweep3(g, C, Cl, C0, Xl[d], dt, d));
+  if (kappa > 0) {
+    const PetscScalar *a;
+    PetscScalar *an;
+    PetscInt gxs, gys, gzs, gxm, gym;
+    PetscCall(g.FillScalarGhosts(C, Cl));
+    PetscCall(DMDAGetGhostCorners(g.da, &gxs, &gys, &gzs, &gxm, &gym, NULL));
+    const PetscInt st[3] = {1, gxm, gxm * gym};
+    const double kd[3] = {kappa * dt / (g.dx * g.dx), kappa * dt / (g.dy * g.dy), kappa * dt / (g.dz * g.dz)};
+    PetscCall(VecGetArrayRead(Cl, &a));
+    PetscCall(VecGetArray(C, &an));
+    PetscInt n = 0;
+    for (PetscInt k = g.zs; k < g.zs + g.zm; ++k)
+      for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
+        for (PetscInt i = g.xs; i < g.xs + g.xm; ++i, ++n) {
+          const PetscInt q = (i - gxs) + (j - gys) * st[1] + (k - gzs) * st[2];
+          double v = a[q];
+          // x, then y, then z: the 2D sum's order, so that a one-cell-deep grid adds the same numbers
+          for (int d = 0; d < 3; ++d) v += kd[d] * (a[q + st[d]] - 2 * a[q] + a[q - st[d]]);
+          an[n] = v;
+        }
+    PetscCall(VecRestoreArray(C, &an));
+    PetscCall(VecRestoreArrayRead(Cl, &a));
+  }
+  PetscFunctionReturn(PETSC_SUCCESS);
+}
 
 PetscErrorCode ScalarAdvectDiffuse(const LesGrid &g, Vec C, Vec Cl, Vec C0, Vec Ul, Vec Vl, PetscReal kappa,
                                    PetscReal dt, PetscInt parity) {

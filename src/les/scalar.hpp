@@ -12,5 +12,9 @@ namespace dcflow {
 
 PetscErrorCode ScalarAdvectDiffuse(const LesGrid &g, Vec C, Vec Cl, Vec C0, Vec Ul, Vec Vl, PetscReal kappa,
                                    PetscReal dt, PetscInt parity);
+// The same on a 3D grid: three sweeps in the VOF's orders (Xl: the ghosted u, v, w), then the 7-point
+// diffusion (limit dt <= 1/(4 kappa (1/dx^2 + 1/dy^2 + 1/dz^2))).
+PetscErrorCode ScalarAdvectDiffuse3(const LesGrid &g, Vec C, Vec Cl, Vec C0, const Vec Xl[3], PetscReal kappa,
+                                    PetscReal dt, PetscInt parity);
 
 } // namespace dcflow

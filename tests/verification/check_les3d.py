@@ -35,6 +35,9 @@ Cases:
               (z, y) plane against the 2D run's f, u, v, p on (x, y), to the same tolerances: the z terms of
               the convection, the viscous stress, the projection and the VOF sweep against the 2D code's x
               terms. Measured 7e-10 (the pressure solve's tolerance: the two x cells differ by as much).
+  miscible_plane, miscible_plane_z  The same two comparisons for the miscible lock exchange
+              (scenes/lock_exchange_miscible.opts, effect diffusion): the 3D scalar's three TVD sweeps and
+              7-point diffusion against the 2D code's, f, u, v, p to the same tolerances.
   lock        The 3D lock exchange (scenes/lock_exchange_3d.opts) on 100 x 10 x 6 cells to t = 5 s: the front's
               Froude number U / sqrt(g'H) in [0.40, 0.50] (Benjamin 1968's energy-conserving 0.5; the no-slip
               floor's DNS 0.407, Haertel et al. 2000), the dense mass kept to 1e-9, f in [0, 1] up to round-off.
@@ -116,12 +119,12 @@ def case_plane(a):
     check(d3["div_max"].max() <= 1e-6, f"plane: max |div u| {d3['div_max'].max():.1e} <= 1e-6")
 
 
-def case_lock_plane(a):
-    scene = ["-options_file", os.path.join(OPTS, "scenes", "lock_exchange.opts"),
+def case_lock_plane(a, scene_file="lock_exchange.opts", name="lock_plane"):
+    scene = ["-options_file", os.path.join(OPTS, "scenes", scene_file),
              "-options_file", os.path.join(OPTS, "methods", "les.opts"), "-les_nx", "100", "-les_ny", "10",
              "-t_end", "3", "-output_every", "3"]
-    o2, d2 = run(a, "lock_2d", scene)
-    o3, d3 = run(a, "lock_3d", scene + ["-domain_lz", "0.05", "-bc_front", "periodic", "-bc_back", "periodic",
+    o2, d2 = run(a, name + "_2d", scene)
+    o3, d3 = run(a, name + "_3d", scene + ["-domain_lz", "0.05", "-bc_front", "periodic", "-bc_back", "periodic",
                                         "-les_nz", "1"])
     s2, s3 = last_snapshot(o2), last_snapshot(o3)
     with h5py.File(os.path.join(o2, "snap_00001.h5"), "r") as h:
@@ -130,19 +133,19 @@ def case_lock_plane(a):
         s3["f"] = np.squeeze(np.asarray(h["f"]))
     for f, tol in (("f", 1e-8), ("u", 1e-8), ("v", 1e-8), ("p", 1e-7)):
         err = np.abs(s3[f] - s2[f]).max() / np.abs(s2[f]).max()
-        check(err <= tol, f"lock_plane: {f} of the one-cell 3D grid = the 2D grid's: {err:.2e} of max |{f}| "
+        check(err <= tol, f"{name}: {f} of the one-cell 3D grid = the 2D grid's: {err:.2e} of max |{f}| "
                           f"<= {tol:.0e}")
-    check(len(d2["t"]) == len(d3["t"]), f"lock_plane: the same steps ({len(d2['t'])}, {len(d3['t'])})")
+    check(len(d2["t"]) == len(d3["t"]), f"{name}: the same steps ({len(d2['t'])}, {len(d3['t'])})")
     for c, scale in (("front_x", 1), ("mass_dense", 0.05)):  # the 3D mass: per 0.05 m of depth
         err = np.abs(d3[c] - scale * d2[c]).max() / (scale * np.abs(d2[c]).max())
-        check(err <= 1e-8, f"lock_plane: {c} = the 2D run's{' x 0.05 m' if scale != 1 else ''}: {err:.2e}")
+        check(err <= 1e-8, f"{name}: {c} = the 2D run's{' x 0.05 m' if scale != 1 else ''}: {err:.2e}")
 
 
-def case_lock_plane_z(a):
-    base = ["-options_file", os.path.join(OPTS, "scenes", "lock_exchange.opts"),
+def case_lock_plane_z(a, scene_file="lock_exchange.opts", name="lock_plane_z"):
+    base = ["-options_file", os.path.join(OPTS, "scenes", scene_file),
             "-options_file", os.path.join(OPTS, "methods", "les.opts"), "-t_end", "3", "-output_every", "3"]
-    o2, d2 = run(a, "lockz_2d", base + ["-les_nx", "100", "-les_ny", "10"])
-    o3, d3 = run(a, "lockz_3d", base + ["-domain_lx", "0.04", "-domain_lz", "2.0", "-bc_left", "periodic",
+    o2, d2 = run(a, name + "_2d", base + ["-les_nx", "100", "-les_ny", "10"])
+    o3, d3 = run(a, name + "_3d", base + ["-domain_lx", "0.04", "-domain_lz", "2.0", "-bc_left", "periodic",
                                         "-bc_right", "periodic", "-bc_front", "wall", "-bc_back", "wall",
                                         "-dense_region", "0,0,0,0.04,0.2,0.3", "-les_nx", "2", "-les_ny", "10",
                                         "-les_nz", "100"])
@@ -154,13 +157,13 @@ def case_lock_plane_z(a):
     for f2n, f3n, tol in (("f", "f", 1e-8), ("u", "w", 1e-8), ("v", "v", 1e-8), ("p", "p", 1e-7)):
         a3 = f3[f3n][:, :, 0].T  # (nz, ny, x = 0) -> (ny, nz): the 2D (ny, nx)
         err = np.abs(a3 - f2[f2n]).max() / np.abs(f2[f2n]).max()
-        check(err <= tol, f"lock_plane_z: {f3n} on the 3D grid's (z, y) plane = {f2n} of the 2D grid: {err:.2e} "
+        check(err <= tol, f"{name}: {f3n} on the 3D grid's (z, y) plane = {f2n} of the 2D grid: {err:.2e} "
                           f"of max |{f2n}| <= {tol:.0e}")
         spread = np.abs(f3[f3n][:, :, 1] - f3[f3n][:, :, 0]).max() / np.abs(f2[f2n]).max()
-        check(spread <= tol, f"lock_plane_z: {f3n} the same in both x cells to {spread:.1e} <= {tol:.0e}")
-    check(len(d2["t"]) == len(d3["t"]), f"lock_plane_z: the same steps ({len(d2['t'])}, {len(d3['t'])})")
+        check(spread <= tol, f"{name}: {f3n} the same in both x cells to {spread:.1e} <= {tol:.0e}")
+    check(len(d2["t"]) == len(d3["t"]), f"{name}: the same steps ({len(d2['t'])}, {len(d3['t'])})")
     err = np.abs(d3["mass_dense"] - 0.04 * d2["mass_dense"]).max() / (0.04 * d2["mass_dense"].max())
-    check(err <= 1e-8, f"lock_plane_z: mass_dense = the 2D run's x 0.04 m: {err:.2e}")
+    check(err <= 1e-8, f"{name}: mass_dense = the 2D run's x 0.04 m: {err:.2e}")
 
 
 def case_lock(a):
@@ -289,7 +292,7 @@ def main():
     p.add_argument("mpiexec")
     p.add_argument("out")
     p.add_argument("--case", required=True, choices=["plane", "decay", "transition", "lock_plane", "lock_plane_z",
-                                                       "lock", "gate", "drop", "pfmg"])
+                                                       "lock", "gate", "drop", "pfmg", "miscible_plane", "miscible_plane_z"])
     p.add_argument("-n", type=int, default=2)
     argv = sys.argv[1:]
     k = argv.index("--") if "--" in argv else len(argv)  # what follows '--' goes to every run
@@ -297,7 +300,9 @@ def main():
     a.extra = argv[k + 1:]
     os.makedirs(a.out, exist_ok=True)
     {"plane": case_plane, "decay": case_decay, "transition": case_transition, "lock_plane": case_lock_plane,
-     "lock_plane_z": case_lock_plane_z, "lock": case_lock, "gate": case_gate, "drop": case_drop, "pfmg": case_pfmg}[a.case](a)
+     "lock_plane_z": case_lock_plane_z, "lock": case_lock, "gate": case_gate,
+     "miscible_plane": lambda a: case_lock_plane(a, "lock_exchange_miscible.opts", "miscible_plane"),
+     "miscible_plane_z": lambda a: case_lock_plane_z(a, "lock_exchange_miscible.opts", "miscible_plane_z"), "drop": case_drop, "pfmg": case_pfmg}[a.case](a)
     print(f"{len(passes)} passed, {len(failures)} failed")
     sys.exit(1 if failures else 0)
 

@@ -86,7 +86,7 @@ dcflow_test(verification_seiche_les "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_
 # decay of the 3D Taylor-Green vortex at Re = 1 (the z viscous terms); its breakdown at Re = 1600 on 32^3 cells
 # (the z convective terms), the dissipation peak against the spectral DNS's; the 3D lock exchange's Froude
 # number, mass and bounds; its gate perturbed along the span (-dense_region_perturb).
-foreach(case plane decay transition lock_plane lock_plane_z lock gate drop pfmg)
+foreach(case plane decay transition lock_plane lock_plane_z miscible_plane miscible_plane_z lock gate drop pfmg)
   dcflow_test(verification_les3d_${case} "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_DIR}/check_les3d.py
               ${DCFLOW} "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/les3d_${case} --case ${case} -n 2)
 endforeach()
