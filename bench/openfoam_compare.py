@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """dcflow VOF-LES side by side with OpenFOAM interFoam: same scene, mesh, core count and end time (issue 5).
 
-  bench/openfoam_compare.py [--case dam|lock|both] [--dam-grid 160x60] [--lock-grid 400x40] [--ranks 2]
-                            [--install] [--tag TAG]
+  bench/openfoam_compare.py [--case dam|lock|lock3d|both] [--dam-grid 160x60] [--lock-grid 400x40]
+                            [--lock3d-grid 400x40x20] [--ranks 2] [--install] [--tag TAG]
 
 --install installs Debian's `openfoam` package first (apt-get, as root); without it the script needs interFoam on
 PATH. For each case it writes an interFoam case into out/openfoam[_TAG]/<case>/ (blockMesh, setFields,
@@ -12,7 +12,9 @@ the ratios. The interFoam set-up is its damBreak tutorial's (OpenFOAM v1912: Eul
 maxCo 1, laminar), in the scene's closed box with no-slip walls and the scene's fluids, no surface tension (the
 dcflow scenes have none). The front is the bottom cell row's last cell with a dense fraction above 1/2, for both
 codes (docs/design.md's front_x). Dam break: error in Z against Martin & Moyce (1952) as in
-tests/validation/check_dam_break.py; lock exchange: Fr fitted over t/t0 in [2, end].
+tests/validation/check_dam_break.py; lock exchange: Fr fitted over t/t0 in [2, end]. lock3d: the lock exchange of
+scenes/lock_exchange_3d.opts, 0.1 m deep with periodic front and back (cyclic patches in interFoam), dcflow's gate
+flat (-dense_region_perturb 0) as interFoam's box; the front of the spanwise-averaged bottom row for both.
 Results: bench/results/openfoam_compare[_TAG].{csv,md}, openfoam_compare[_TAG].png.
 """
 import argparse, csv, json, os, re, shutil, subprocess, sys, time
@@ -33,6 +35,8 @@ SCENES = {
                 opts="dam_break.opts", write=0.005),
     "lock": dict(lx=2.0, ly=0.2, box=(0.0, 0.0, 0.3, 0.2), dense=(1012.0, 1e-6), light=(998.0, 1e-6), t_end=12.0,
                  opts="lock_exchange.opts", write=0.1),
+    "lock3d": dict(lx=2.0, ly=0.2, lz=0.1, box=(0.0, 0.0, 0.3, 0.2), dense=(1012.0, 1e-6), light=(998.0, 1e-6),
+                   t_end=12.0, opts="lock_exchange_3d.opts", write=0.1),
 }
 HEAD = """FoamFile
 {
@@ -50,16 +54,20 @@ def write(path, cls, obj, body):
         f.write(HEAD % (cls, obj) + body)
 
 
-def make_case(d, sc, nx, ny, ranks):
-    lx, ly, dz = sc["lx"], sc["ly"], sc["lx"] / nx
+def make_case(d, sc, nx, ny, ranks, nz=0):
+    """An interFoam case; nz > 0: a 3D box nz cells deep with cyclic front and back, else one cell, empty."""
+    lx, ly, dz = sc["lx"], sc["ly"], sc.get("lz", sc["lx"] / nx)
     x0, y0, x1, y1 = sc["box"]
+    sides = ("front { type cyclic; neighbourPatch back; faces ((0 3 2 1)); }\n    "
+             "back { type cyclic; neighbourPatch front; faces ((4 5 6 7)); }") if nz else \
+        "frontAndBack { type empty; faces ((0 3 2 1) (4 5 6 7)); }"
     write(f"{d}/system/blockMeshDict", "dictionary", "blockMeshDict", f"""convertToMeters 1;
 vertices ((0 0 0) ({lx} 0 0) ({lx} {ly} 0) (0 {ly} 0) (0 0 {dz}) ({lx} 0 {dz}) ({lx} {ly} {dz}) (0 {ly} {dz}));
-blocks (hex (0 1 2 3 4 5 6 7) ({nx} {ny} 1) simpleGrading (1 1 1));
+blocks (hex (0 1 2 3 4 5 6 7) ({nx} {ny} {max(nz, 1)}) simpleGrading (1 1 1));
 boundary
 (
     walls {{ type wall; faces ((0 4 7 3) (1 2 6 5) (0 1 5 4) (3 7 6 2)); }}
-    frontAndBack {{ type empty; faces ((0 3 2 1) (4 5 6 7)); }}
+    {sides}
 );
 """)
     write(f"{d}/system/controlDict", "dictionary", "controlDict", f"""application interFoam;
@@ -114,7 +122,7 @@ sigma 0;
     write(f"{d}/constant/g", "uniformDimensionedVectorField", "g",
           "dimensions [0 1 -2 0 0 0 0];\nvalue (0 -9.81 0);\n")
     write(f"{d}/constant/turbulenceProperties", "dictionary", "turbulenceProperties", "simulationType laminar;\n")
-    empty = "frontAndBack { type empty; }"
+    empty = "front { type cyclic; } back { type cyclic; }" if nz else "frontAndBack { type empty; }"
     write(f"{d}/0/alpha.dense.orig", "volScalarField", "alpha.dense", f"""dimensions [0 0 0 0 0 0 0];
 internalField uniform 0;
 boundaryField {{ walls {{ type zeroGradient; }} {empty} }}
@@ -141,9 +149,9 @@ def sh(cmd, cwd, log):
         sys.exit(f"openfoam: {' '.join(cmd)} failed (exit {p.returncode}); see {log}")
 
 
-def foam_front(d, nx, ny, lx):
+def foam_front(d, nx, ny, lx, nz=1):
     """(t, front_x) from the reconstructed alpha.dense of every written time: the bottom row's last cell above 1/2
-    (blockMesh numbers cells x fastest)."""
+    (blockMesh numbers cells x fastest, then y, then z; in 3D the bottom row averaged along z)."""
     out = []
     for name in os.listdir(d):
         try:
@@ -160,10 +168,11 @@ def foam_front(d, nx, ny, lx):
             vals = np.array(txt[start:txt.index(")", start)].split(), dtype=float)
         else:
             v = float(re.search(r"internalField\s+uniform\s+([-\d.eE+]+)", txt).group(1))
-            vals = np.full(nx * ny, v)
-        row = vals[:nx]
+            vals = np.full(nx * ny * nz, v)
+        cube = vals.reshape(nz, ny, nx)
+        row = cube[:, 0, :].mean(axis=0)
         idx = np.nonzero(row > 0.5)[0]
-        cols = np.nonzero((vals.reshape(ny, nx) > 0.5).any(axis=0))[0]  # the nose: the foremost dense cell, any row
+        cols = np.nonzero((cube > 0.5).any(axis=(0, 1)))[0]  # the nose: the foremost dense cell, any row
         out.append((t, (idx.max() + 1) * lx / nx if len(idx) else 0.0, (cols.max() + 1) * lx / nx if len(cols) else 0.0))
     out.sort()
     return np.array([o[0] for o in out]), np.array([o[1] for o in out]), np.array([o[2] for o in out])
@@ -188,9 +197,10 @@ def fit_fr(t, x, t0, gh, lo=2.0):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--case", default="both", choices=["dam", "lock", "both"])
+    ap.add_argument("--case", default="both", choices=["dam", "lock", "lock3d", "both"])
     ap.add_argument("--dam-grid", default="160x60")
     ap.add_argument("--lock-grid", default="400x40")
+    ap.add_argument("--lock3d-grid", default="400x40x20")
     ap.add_argument("--ranks", type=int, default=2)
     ap.add_argument("--install", action="store_true", help="apt-get install openfoam first (as root)")
     ap.add_argument("--tag", default="")
@@ -204,11 +214,12 @@ def main():
     rows, curves = [], {}
     for case in (["dam", "lock"] if a.case == "both" else [a.case]):
         sc = SCENES[case]
-        nx, ny = (int(v) for v in (a.dam_grid if case == "dam" else a.lock_grid).split("x"))
+        dims = [int(v) for v in {"dam": a.dam_grid, "lock": a.lock_grid, "lock3d": a.lock3d_grid}[case].split("x")]
+        nx, ny, nz = dims[0], dims[1], (dims[2] if len(dims) > 2 else 0)
         d = os.path.join(root, case)
         shutil.rmtree(d, ignore_errors=True)
-        make_case(d, sc, nx, ny, a.ranks)
-        print(f"openfoam: {case} {nx}x{ny} on {a.ranks} ranks in {d}", flush=True)
+        make_case(d, sc, nx, ny, a.ranks, nz)
+        print(f"openfoam: {case} {'x'.join(map(str, dims))} on {a.ranks} ranks in {d}", flush=True)
         sh(["blockMesh"], d, f"{d}/log.blockMesh")
         sh(["setFields"], d, f"{d}/log.setFields")
         sh(["decomposePar", "-force"], d, f"{d}/log.decomposePar")
@@ -218,12 +229,13 @@ def main():
         foam_wall = time.time() - w0
         sh(["reconstructPar"], d, f"{d}/log.reconstructPar")
         f_steps, f_clock = foam_cost(f"{d}/log.interFoam")
-        ft, fx, fn = foam_front(d, nx, ny, sc["lx"])
+        ft, fx, fn = foam_front(d, nx, ny, sc["lx"], max(nz, 1))
         # dcflow on the same grid, ranks and end time.
         out = os.path.join(root, case + "_dcflow")
         cmd = MPIEXEC + ["-n", str(a.ranks), DCFLOW, "-options_file", f"{OPTS}/scenes/{sc['opts']}", "-options_file",
                          f"{OPTS}/methods/les.opts", "-les_nx", str(nx), "-les_ny", str(ny), "-t_end",
-                         str(sc["t_end"]), "-output_dir", out, "-output_overwrite"] + extra
+                         str(sc["t_end"]), "-output_dir", out, "-output_overwrite"] + (
+                             ["-les_nz", str(nz), "-dense_region_perturb", "0"] if nz else []) + extra
         print("openfoam: dcflow", " ".join(cmd), flush=True)
         w0 = time.time()
         p = subprocess.run(cmd, capture_output=True, text=True, env=ENV)
@@ -234,8 +246,8 @@ def main():
         dr = list(csv.DictReader(open(os.path.join(out, "diagnostics.csv"))))
         dt_, dx_ = np.array([float(r["t"]) for r in dr]), np.array([float(r["front_x"]) for r in dr])
         dn_ = np.array([float(r["nose_x"]) for r in dr])
-        cells = nx * ny
-        row = {"case": case, "grid": f"{nx}x{ny}", "ranks": a.ranks, "t_end": sc["t_end"],
+        cells = nx * ny * max(nz, 1)
+        row = {"case": case, "grid": "x".join(map(str, dims)), "ranks": a.ranks, "t_end": sc["t_end"],
                "foam_wall_s": foam_wall, "foam_clock_s": f_clock, "foam_steps": f_steps,
                "foam_core_us_per_cell_step": f_clock * a.ranks / (cells * max(f_steps, 1)) * 1e6,
                "dcflow_wall_s": dc_wall, "dcflow_run_s": s["wall_s"], "dcflow_steps": s["steps"],
