@@ -46,10 +46,14 @@ PetscErrorCode Projection::SetUp(const LesGrid &g, Vec RHOl) {
                  "option -ppe_pc_type %s: PETSc 3.18's hypre struct matrix has no periodic sides (use "
                  "-ppe_pc_type hypre or gamg)",
                  pc);
-    PetscCall(DMSetMatType(g.dap, MATHYPRESTRUCT));
   }
+  // The struct type for this matrix only: the pressure DMDA keeps its own type for any other matrix of it.
+  MatType dm_type;
+  PetscCall(DMGetMatType(g.dap, &dm_type));
+  const std::string keep = dm_type;
+  if (struct_) PetscCall(DMSetMatType(g.dap, MATHYPRESTRUCT));
   PetscCall(DMCreateMatrix(g.dap, &A_));
-  if (struct_) PetscCall(DMSetMatType(g.dap, MATAIJ));
+  if (struct_) PetscCall(DMSetMatType(g.dap, keep.c_str()));
   PetscCall(DMCreateLocalVector(g.da, &rho_pc_));
   PetscCall(DMCreateGlobalVector(g.dap, &b_));
   PetscCall(VecDuplicate(b_, &x_));
