@@ -15,7 +15,10 @@ const std::vector<Column> &DiagnosticsColumns() {
        "within a spacing of the floor)",
        true},
       {"mass_dense", "kg/m", "mass of the dense fluid, per metre of depth", true},
-      {"kinetic_energy", "J/m", "kinetic energy of both fluids, per metre of depth", true},
+      {"kinetic_energy", "J/m",
+       "kinetic energy of both fluids, per metre of depth (LES: the staggered grid's, each face's velocity "
+       "squared)",
+       true},
       {"ppe_iterations", "1", "iterations of the step's pressure solve"},
       {"wall_s", "s", "wall-clock time since the run started (a restart goes on from the checkpoint's)"},
       {"cfl", "1", "advective Courant number of the step"},

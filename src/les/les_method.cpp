@@ -22,7 +22,7 @@ namespace dcflow {
 
 namespace {
 
-const char *const convection_names[] = {"quick", "vanleer", "upwind"};
+const char *const convection_names[] = {"quick", "vanleer", "upwind", "central"};
 const char *const time_names[] = {"bdf2", "euler"};
 const char *const sgs_names[] = {"none", "smagorinsky", "dynamic"};
 const char *const viscous_names[] = {"explicit", "implicit"};
@@ -186,8 +186,10 @@ PetscErrorCode LesMethod::SetFromOptions() {
   PetscCall(
       PetscOptionsEList("-les_convection",
                         "Convection scheme: vanleer (TVD, bounded; default: QUICK's overshoots drive air "
-                        "jets at a 1000:1 interface), quick (the paper's), upwind",
-                        "", convection_names, 3, convection_names[convection_], &convection_, NULL));
+                        "jets at a 1000:1 interface), quick (the paper's), upwind, central (second order, "
+                        "no numerical dissipation: for an LES whose sub-grid model is the only dissipation, "
+                        "one fluid or a small density ratio)",
+                        "", convection_names, 4, convection_names[convection_], &convection_, NULL));
   PetscCall(PetscOptionsEList("-les_time",
                               "Time scheme: bdf2 (paper; BDF2 with extrapolated explicit terms), euler", "",
                               time_names, 2, time_names[time_], &time_, NULL));
@@ -736,7 +738,12 @@ PetscErrorCode LesMethod::Diagnose(Diagnostics *d) {
   for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
     for (PetscInt i = g.xs; i < g.xs + g.xm; ++i) {
       const double uc = 0.5 * (u[j][i] + u[j][i + 1]), vc = 0.5 * (v[j][i] + v[j + 1][i]);
-      loc[1] += 0.5 * rho[j][i] * (uc * uc + vc * vc) * g.dx * g.dy;
+      // The staggered grid's kinetic energy, each face's half in each of its two cells (the mean of the
+      // squares, not the square of the mean, which filters out a cell-size wave and so reads a cascade to
+      // the grid scale as dissipation): the energy the central scheme conserves.
+      const double u2 = 0.5 * (u[j][i] * u[j][i] + u[j][i + 1] * u[j][i + 1] + v[j][i] * v[j][i] +
+                               v[j + 1][i] * v[j + 1][i]);
+      loc[1] += 0.5 * rho[j][i] * u2 * g.dx * g.dy;
       const double div = std::fabs((u[j][i + 1] - u[j][i]) / g.dx + (v[j + 1][i] - v[j][i]) / g.dy);
       loc[2] = PetscMax(loc[2], div);
       mx[3] = PetscMax(mx[3], std::sqrt(uc * uc + vc * vc));
@@ -838,13 +845,14 @@ PetscErrorCode LesMethod::Diagnose3(Diagnostics *d) {
     for (PetscInt j = g.ys; j < g.ys + g.ym; ++j) {
       for (PetscInt i = g.xs; i < g.xs + g.xm; ++i) {
         const PetscInt p = (i - gxs) + (j - gys) * st[1] + (k - gzs) * st[2];
-        double u2 = 0, div = 0;
+        double u2 = 0, e2 = 0, div = 0; // e2: the staggered energy's mean of squares, as in 2D
         for (int c = 0; c < 3; ++c) {
           const double uc = 0.5 * (x[c][p] + x[c][p + st[c]]);
           u2 += uc * uc;
+          e2 += 0.5 * (x[c][p] * x[c][p] + x[c][p + st[c]] * x[c][p + st[c]]);
           div += (x[c][p + st[c]] - x[c][p]) / h[c];
         }
-        sum[0] += 0.5 * rho[p] * u2 * vol;
+        sum[0] += 0.5 * rho[p] * e2 * vol;
         mx[0] = PetscMax(mx[0], std::fabs(div));
         mx[1] = PetscMax(mx[1], std::sqrt(u2));
         if (f) {

@@ -12,6 +12,11 @@ inline double Interp(Convection s, double U, double C, double D) {
     return 0.75 * C + 0.375 * D - 0.125 * U;
   case Convection::Upwind:
     return C;
+  case Convection::Central:
+    // The mean of the two cells: with the face velocity also the mean of its two neighbours, the divergence
+    // form on a staggered grid conserves the kinetic energy of a divergence-free field (Morinishi et al.
+    // 1998, J. Comput. Phys. 143:90), so the sub-grid model is the only dissipation but the viscosity.
+    return 0.5 * (C + D);
   case Convection::VanLeer: {
     const double dd = D - C, du = C - U;
     if (dd * du <= 0) return C;

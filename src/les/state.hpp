@@ -5,7 +5,7 @@
 
 namespace dcflow {
 
-enum class Convection { Quick, VanLeer, Upwind };
+enum class Convection { Quick, VanLeer, Upwind, Central };
 
 // A velocity-like field on the faces, one vector per component: u, v, and w in 3D (nullptr in 2D).
 using Faces = std::array<Vec, 3>;

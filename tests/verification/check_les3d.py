@@ -17,14 +17,20 @@ Cases:
   decay       At Re = 1 (nu = 1 m^2/s) the vortex decays as a Stokes flow: E(t) = E0 exp(-6 nu t) (each
               component an eigenfunction of the Laplacian with eigenvalue -3 k^2, k = 1; the nonlinear
               transfer is of order Re^2 here). The decay rate over E/E0 = exp(-1/2) on 24^3 cells within 1 %
-              of 6 nu (measured 0.9955; the discrete Laplacian's own 3 k^2 (1 - (k h)^2 / 12) is 0.9943).
+              of 6 nu (measured 0.9960; the discrete Laplacian's own 3 k^2 (1 - (k h)^2 / 12) is 0.9943).
               Without the z terms of the viscous stress the rate is 2/3 of it.
   transition  At Re = 1600 on 32^3 cells to t = 10 s the vortex stretches (the z terms of the convection) and
               breaks down: the dissipation rate -dE/dt (per unit mass) rises from 6 nu E0 = 4.7e-4 to a peak
               in [0.009, 0.016] m^2/s^3 (the 512^3 spectral DNS peaks at 0.0127 near t = 9 s: van Rees et
               al. 2011, Brachet et al. 1983) at t in [4, 10] s (the coarse grid's peak comes early: measured
-              0.0123 at t = 5.6 s). Without the z terms of the convection and the viscous stress the
+              0.0127 at t = 5.7 s). Without the z terms of the convection and the viscous stress the
               peak is 0.036 m^2/s^3.
+  central     -les_convection central on the vortex without viscosity (nu = 1e-9, 16^3 cells, t = 4 s, the
+              cascade to the grid scale under way): the staggered grid's kinetic energy (each face's square, half
+              in each of its cells) kept to 1e-3 at Courant 0.15 (measured +3.0e-4), four times less at half the
+              step (measured 4.1: the drift is BDF2's with extrapolated convection alone), where van Leer's
+              limiter dissipates 20 %. Upwinded faces or the energy of the cell-centred mean velocities
+              (-5.6 %: the mean filters out the grid-scale waves the cascade fills) fail it.
   lock_plane  The 2D lock exchange (100 x 10 cells, t = 3 s) against the same channel given a one-cell periodic
               depth: f, u, v, p at the end, the front and the dense mass, to 1e-8 of their largest magnitude (p:
               1e-7). This is the 3D interface (Youngs' normal from the 3x3x3 block, the plane-cube relations with
@@ -277,13 +283,28 @@ def case_transition(a):
     t, e = d["t"], energy(d)
     eps = -np.gradient(e, t)
     k = int(np.argmax(eps))
-    check(abs(e[0] / 0.125 - 1) <= 0.02, f"transition: E0 = {e[0]:.5f} within 2 % of 1/8 (the cell-centred "
-                                         "velocity of the face values)")
+    check(abs(e[0] / 0.125 - 1) <= 0.02, f"transition: E0 = {e[0]:.5f} within 2 % of 1/8 (the staggered "
+                                         "grid's energy of the face values)")
     check(0.009 <= eps[k] <= 0.016, f"transition: peak dissipation {eps[k]:.5f} m^2/s^3 in [0.009, 0.016] "
                                     "(DNS 0.0127, van Rees et al. 2011)")
     check(4 <= t[k] <= 10, f"transition: the peak at t = {t[k]:.2f} s in [4, 10] s (DNS: 9 s)")
     check(eps[k] >= 10 * 6 * 6.25e-4 * e[0], f"transition: the peak {eps[k] / (6 * 6.25e-4 * e[0]):.1f} times "
                                               "the laminar 6 nu E0, at least 10")
+
+
+def case_central(a):
+    base = ["-options_file", os.path.join(OPTS, "scenes", "taylor_green_3d.opts"), "-options_file",
+            os.path.join(OPTS, "methods", "les.opts"), "-les_nx", "16", "-les_ny", "16", "-les_nz", "16",
+            "-ambient_nu", "1e-9", "-t_end", "4"]
+    drift = {}
+    for scheme, cfl in (("central", 0.15), ("central", 0.075), ("vanleer", 0.15)):
+        _, d = run(a, f"central_{scheme}_{cfl}", base + ["-les_convection", scheme, "-les_cfl", str(cfl)])
+        drift[(scheme, cfl)] = d["kinetic_energy"][-1] / d["kinetic_energy"][0] - 1
+    c1, c2, v = drift[("central", 0.15)], drift[("central", 0.075)], drift[("vanleer", 0.15)]
+    check(abs(c1) <= 1e-3, f"central: the inviscid vortex's energy kept to {c1:+.1e} at t = 4 s (bound 1e-3)")
+    check(abs(c1) >= 3 * abs(c2), f"central: half the step, {abs(c1 / c2):.1f} times less drift (at least 3: the "
+                                  "time scheme's second order, so the space discretisation conserves it)")
+    check(v <= -0.1, f"central: van Leer's limiter dissipates {-v:.0%} of the same energy (at least 10 %)")
 
 
 def main():
@@ -292,7 +313,8 @@ def main():
     p.add_argument("mpiexec")
     p.add_argument("out")
     p.add_argument("--case", required=True, choices=["plane", "decay", "transition", "lock_plane", "lock_plane_z",
-                                                       "lock", "gate", "drop", "pfmg", "miscible_plane", "miscible_plane_z"])
+                                                       "lock", "gate", "drop", "pfmg", "miscible_plane", "miscible_plane_z",
+                                                       "central"])
     p.add_argument("-n", type=int, default=2)
     argv = sys.argv[1:]
     k = argv.index("--") if "--" in argv else len(argv)  # what follows '--' goes to every run
@@ -302,7 +324,8 @@ def main():
     {"plane": case_plane, "decay": case_decay, "transition": case_transition, "lock_plane": case_lock_plane,
      "lock_plane_z": case_lock_plane_z, "lock": case_lock, "gate": case_gate,
      "miscible_plane": lambda a: case_lock_plane(a, "lock_exchange_miscible.opts", "miscible_plane"),
-     "miscible_plane_z": lambda a: case_lock_plane_z(a, "lock_exchange_miscible.opts", "miscible_plane_z"), "drop": case_drop, "pfmg": case_pfmg}[a.case](a)
+     "miscible_plane_z": lambda a: case_lock_plane_z(a, "lock_exchange_miscible.opts", "miscible_plane_z"), "drop": case_drop, "pfmg": case_pfmg,
+     "central": case_central}[a.case](a)
     print(f"{len(passes)} passed, {len(failures)} failed")
     sys.exit(1 if failures else 0)
 

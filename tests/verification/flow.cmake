@@ -85,8 +85,9 @@ dcflow_test(verification_seiche_les "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_
 # the 2D grid, for the Taylor-Green vortex and for the lock exchange (the 3D interface and gravity); the Stokes
 # decay of the 3D Taylor-Green vortex at Re = 1 (the z viscous terms); its breakdown at Re = 1600 on 32^3 cells
 # (the z convective terms), the dissipation peak against the spectral DNS's; the 3D lock exchange's Froude
-# number, mass and bounds; its gate perturbed along the span (-dense_region_perturb).
-foreach(case plane decay transition lock_plane lock_plane_z miscible_plane miscible_plane_z lock gate drop pfmg)
+# number, mass and bounds; its gate perturbed along the span (-dense_region_perturb); the central scheme's energy.
+foreach(case plane decay transition lock_plane lock_plane_z miscible_plane miscible_plane_z lock gate drop pfmg
+        central)
   dcflow_test(verification_les3d_${case} "verification;mpi2" ${DCFLOW_PYTHON} ${FLOW_DIR}/check_les3d.py
               ${DCFLOW} "${MPIRUN_STR}" ${CMAKE_CURRENT_BINARY_DIR}/les3d_${case} --case ${case} -n 2)
 endforeach()
