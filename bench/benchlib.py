@@ -250,8 +250,11 @@ def event_fractions(t, events, stage="Step"):
 
 
 def results_path(name, tag=""):
-    """bench/results/NAME[_TAG], without the extension."""
-    return os.path.join(ROOT, "bench", "results", name + (("_" + tag) if tag else ""))
+    """bench/results/NAME[_TAG], without the extension; under $DCFLOW_BENCH_RESULTS instead where it is set (bench/run.py
+    gathers the benchmarks it runs for bench/REPORT.md in bench/results/report)."""
+    folder = os.environ.get("DCFLOW_BENCH_RESULTS") or os.path.join(ROOT, "bench", "results")
+    os.makedirs(folder, exist_ok=True)
+    return os.path.join(folder, name + (("_" + tag) if tag else ""))
 
 
 def busy_cores(seconds=2.0):

@@ -22,7 +22,7 @@ spanwise-averaged bottom-row front and of the farthest lobe tip, the spanwise sp
 of lobes at the end, the cost; the front histories against Fr = 0.407, and the dense fraction just above the
 floor seen from below at the snapshot times (the lobes and clefts).
 """
-import argparse, csv, glob, json, math, os, sys
+import argparse, csv, glob, json, math, os
 from benchlib import machine as machine_line, parse, results_path, run_or_reuse, write_csv
 
 FR_DNS = 0.407  # Haertel, Meiburg & Necker 2000 (JFM 418), no-slip floor, Gr = 1.5e6; Cantero et al. 2007

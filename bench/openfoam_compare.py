@@ -9,7 +9,8 @@ PATH. For each case it writes an interFoam case into out/openfoam[_TAG]/<case>/ 
 decomposePar, `mpirun -np R interFoam -parallel`, reconstructPar), runs dcflow on the same grid and ranks
 (methods/les.opts), and reports the wall time to the end time, the time per cell-step, the front position and
 the ratios. The interFoam set-up is its damBreak tutorial's (OpenFOAM v1912: Euler, MULES with vanLeer, PCG + DIC,
-maxCo 1, laminar), in the scene's closed box with no-slip walls and the scene's fluids, no surface tension (the
+maxCo 1, laminar, linearUpwind momentum) but for the lock exchange's momentum, bounded as dcflow's (limitedLinearV 1:
+with linearUpwind interFoam's head rides over a film of fresh water on the floor, bench/openfoam_study.py), in the scene's closed box with no-slip walls and the scene's fluids, no surface tension (the
 dcflow scenes have none). The front is the bottom cell row's last cell with a dense fraction above 1/2, for both
 codes (docs/design.md's front_x). Dam break: error in Z against Martin & Moyce (1952) as in
 tests/validation/check_dam_break.py; lock exchange: Fr fitted over t/t0 in [2, end]. lock3d: the lock exchange of
@@ -32,11 +33,11 @@ OPTS = os.path.join(ROOT, "petsc_options")
 # The scenes as in petsc_options/scenes/{dam_break,lock_exchange}.opts (read by hand: keep in step).
 SCENES = {
     "dam": dict(lx=0.8, ly=0.3, box=(0.0, 0.0, 0.1, 0.2), dense=(1000.0, 1e-6), light=(1.2, 1.5e-5), t_end=0.25,
-                opts="dam_break.opts", write=0.005),
+                opts="dam_break.opts", write=0.005, top="wall", udiv="linearUpwind grad(U)"),
     "lock": dict(lx=2.0, ly=0.2, box=(0.0, 0.0, 0.3, 0.2), dense=(1012.0, 1e-6), light=(998.0, 1e-6), t_end=12.0,
-                 opts="lock_exchange.opts", write=0.1),
+                 opts="lock_exchange.opts", write=0.1, top="slip", udiv="limitedLinearV 1"),
     "lock3d": dict(lx=2.0, ly=0.2, lz=0.1, box=(0.0, 0.0, 0.3, 0.2), dense=(1012.0, 1e-6), light=(998.0, 1e-6),
-                   t_end=12.0, opts="lock_exchange_3d.opts", write=0.1),
+                   t_end=12.0, opts="lock_exchange_3d.opts", write=0.1, top="slip", udiv="limitedLinearV 1"),
 }
 HEAD = """FoamFile
 {
@@ -54,10 +55,29 @@ def write(path, cls, obj, body):
         f.write(HEAD % (cls, obj) + body)
 
 
-def make_case(d, sc, nx, ny, ranks, nz=0):
+# The interFoam settings a --foam key=value list may change (the defaults are the bench's case, as described above):
+# top: wall (no-slip) | slip (default: the scene's -bc_top); sigma [N/m]; model: laminar or an LES model of OpenFOAM's (Smagorinsky, WALE,
+# dynamicKEqn) with the cube root of the cell volume as its width; calpha: MULES's interface compression; maxco;
+# udiv: the momentum convection scheme (default: the scene's, below).
+FOAM_DEFAULTS = dict(top="scene", sigma="0", model="laminar", calpha="1", maxco="1", udiv="scene")
+
+
+def foam_settings(text):
+    opt = dict(FOAM_DEFAULTS)
+    for kv in filter(None, (text or "").split(";")):
+        k, _, v = kv.partition("=")
+        if k.strip() not in opt:
+            sys.exit(f"openfoam: --foam: unknown setting '{k.strip()}' (known: {', '.join(opt)})")
+        opt[k.strip()] = v.strip()
+    return opt
+
+
+def make_case(d, sc, nx, ny, ranks, nz=0, opt=None):
     """An interFoam case; nz > 0: a 3D box nz cells deep with cyclic front and back, else one cell, empty."""
+    opt = opt or dict(FOAM_DEFAULTS)
     lx, ly, dz = sc["lx"], sc["ly"], sc.get("lz", sc["lx"] / nx)
     x0, y0, x1, y1 = sc["box"]
+    slip = (sc["top"] if opt["top"] == "scene" else opt["top"]) == "slip"
     sides = ("front { type cyclic; neighbourPatch back; faces ((0 3 2 1)); }\n    "
              "back { type cyclic; neighbourPatch front; faces ((4 5 6 7)); }") if nz else \
         "frontAndBack { type empty; faces ((0 3 2 1) (4 5 6 7)); }"
@@ -66,7 +86,8 @@ vertices ((0 0 0) ({lx} 0 0) ({lx} {ly} 0) (0 {ly} 0) (0 0 {dz}) ({lx} 0 {dz}) (
 blocks (hex (0 1 2 3 4 5 6 7) ({nx} {ny} {max(nz, 1)}) simpleGrading (1 1 1));
 boundary
 (
-    walls {{ type wall; faces ((0 4 7 3) (1 2 6 5) (0 1 5 4) (3 7 6 2)); }}
+    walls {{ type wall; faces ((0 4 7 3) (1 2 6 5) (0 1 5 4){"" if slip else " (3 7 6 2)"}); }}
+    {"top { type patch; faces ((3 7 6 2)); }" if slip else ""}
     {sides}
 );
 """)
@@ -74,13 +95,15 @@ boundary
 startFrom startTime; startTime 0; stopAt endTime; endTime {sc['t_end']}; deltaT 1e-5;
 writeControl adjustableRunTime; writeInterval {sc['write']}; purgeWrite 0; writeFormat ascii; writePrecision 8;
 writeCompression off; timeFormat general; timePrecision 8; runTimeModifiable no;
-adjustTimeStep yes; maxCo 1; maxAlphaCo 1; maxDeltaT 1;
+adjustTimeStep yes; maxCo {opt['maxco']}; maxAlphaCo {opt['maxco']}; maxDeltaT 1;
 """)
     write(f"{d}/system/fvSchemes", "dictionary", "fvSchemes", """ddtSchemes { default Euler; }
+wallDist { method meshWave; }
 gradSchemes { default Gauss linear; }
 divSchemes
 {
-    div(rhoPhi,U) Gauss linearUpwind grad(U);
+    div(rhoPhi,U) Gauss %s;
+    div(phi,k) Gauss limitedLinear 1;
     div(phi,alpha) Gauss vanLeer;
     div(phirb,alpha) Gauss linear;
     div(((rho*nuEff)*dev2(T(grad(U))))) Gauss linear;
@@ -88,20 +111,20 @@ divSchemes
 laplacianSchemes { default Gauss linear corrected; }
 interpolationSchemes { default linear; }
 snGradSchemes { default corrected; }
-""")
+""" % (sc["udiv"] if opt["udiv"] == "scene" else opt["udiv"]))
     write(f"{d}/system/fvSolution", "dictionary", "fvSolution", """solvers
 {
-    "alpha.dense.*" { nAlphaCorr 2; nAlphaSubCycles 1; cAlpha 1; MULESCorr yes; nLimiterIter 3;
+    "alpha.dense.*" { nAlphaCorr 2; nAlphaSubCycles 1; cAlpha %s; MULESCorr yes; nLimiterIter 3;
                       solver smoothSolver; smoother symGaussSeidel; tolerance 1e-8; relTol 0; }
     "pcorr.*" { solver PCG; preconditioner DIC; tolerance 1e-5; relTol 0; }
     p_rgh { solver PCG; preconditioner DIC; tolerance 1e-7; relTol 0.05; }
     p_rghFinal { $p_rgh; relTol 0; }
-    U { solver smoothSolver; smoother symGaussSeidel; tolerance 1e-6; relTol 0; }
+    "(U|k).*" { solver smoothSolver; smoother symGaussSeidel; tolerance 1e-6; relTol 0; }
 }
 PIMPLE { momentumPredictor no; nOuterCorrectors 1; nCorrectors 3; nNonOrthogonalCorrectors 0;
          pRefCell 0; pRefValue 0; }
 relaxationFactors { equations { ".*" 1; } }
-""")
+""" % opt["calpha"])
     write(f"{d}/system/setFieldsDict", "dictionary", "setFieldsDict", f"""defaultFieldValues
 (volScalarFieldValue alpha.dense 0);
 regions
@@ -117,23 +140,39 @@ simpleCoeffs {{ n ({ranks} 1 1); delta 0.001; }}
     write(f"{d}/constant/transportProperties", "dictionary", "transportProperties", f"""phases (dense light);
 dense {{ transportModel Newtonian; nu {nd}; rho {rd}; }}
 light {{ transportModel Newtonian; nu {nl}; rho {rl}; }}
-sigma 0;
+sigma {opt['sigma']};
 """)
     write(f"{d}/constant/g", "uniformDimensionedVectorField", "g",
           "dimensions [0 1 -2 0 0 0 0];\nvalue (0 -9.81 0);\n")
-    write(f"{d}/constant/turbulenceProperties", "dictionary", "turbulenceProperties", "simulationType laminar;\n")
+    les = opt["model"] != "laminar"
+    write(f"{d}/constant/turbulenceProperties", "dictionary", "turbulenceProperties",
+          f"""simulationType LES;
+LES {{ LESModel {opt['model']}; turbulence on; printCoeffs on; delta cubeRootVol;
+      cubeRootVolCoeffs {{ deltaCoeff 1; }} {opt['model']}Coeffs {{ filter simple; }} }}
+""" if les else "simulationType laminar;\n")
     empty = "front { type cyclic; } back { type cyclic; }" if nz else "frontAndBack { type empty; }"
+    top = "top { type slip; }" if slip else ""
+    top0 = "top { type zeroGradient; }" if slip else ""
     write(f"{d}/0/alpha.dense.orig", "volScalarField", "alpha.dense", f"""dimensions [0 0 0 0 0 0 0];
 internalField uniform 0;
-boundaryField {{ walls {{ type zeroGradient; }} {empty} }}
+boundaryField {{ walls {{ type zeroGradient; }} {top0} {empty} }}
 """)
     write(f"{d}/0/U", "volVectorField", "U", f"""dimensions [0 1 -1 0 0 0 0];
 internalField uniform (0 0 0);
-boundaryField {{ walls {{ type noSlip; }} {empty} }}
+boundaryField {{ walls {{ type noSlip; }} {top} {empty} }}
 """)
     write(f"{d}/0/p_rgh", "volScalarField", "p_rgh", f"""dimensions [1 -1 -2 0 0 0 0];
 internalField uniform 0;
-boundaryField {{ walls {{ type fixedFluxPressure; value uniform 0; }} {empty} }}
+boundaryField {{ walls {{ type fixedFluxPressure; value uniform 0; }} {top.replace("slip", "fixedFluxPressure; value uniform 0")} {empty} }}
+""")
+    if les:
+        write(f"{d}/0/k", "volScalarField", "k", f"""dimensions [0 2 -2 0 0 0 0];
+internalField uniform 0;
+boundaryField {{ walls {{ type fixedValue; value uniform 0; }} {top0} {empty} }}
+""")
+        write(f"{d}/0/nut", "volScalarField", "nut", f"""dimensions [0 2 -1 0 0 0 0];
+internalField uniform 0;
+boundaryField {{ walls {{ type zeroGradient; }} {top0} {empty} }}
 """)
     shutil.copy(f"{d}/0/alpha.dense.orig", f"{d}/0/alpha.dense")
 
@@ -195,6 +234,41 @@ def fit_fr(t, x, t0, gh, lo=2.0):
     return float(np.polyfit(t[m], x[m], 1)[0] / gh) if m.sum() > 2 else float("nan")
 
 
+def run_foam(d, sc, nx, ny, nz, ranks, opt):
+    """interFoam on case sc in folder d: (wall s, steps, its ClockTime s, t, bottom-row front, nose)."""
+    shutil.rmtree(d, ignore_errors=True)
+    make_case(d, sc, nx, ny, ranks, nz, opt)
+    print(f"openfoam: interFoam {nx}x{ny}{f'x{nz}' if nz else ''} on {ranks} ranks in {d}", flush=True)
+    sh(["blockMesh"], d, f"{d}/log.blockMesh")
+    sh(["setFields"], d, f"{d}/log.setFields")
+    sh(["decomposePar", "-force"], d, f"{d}/log.decomposePar")
+    w0 = time.time()
+    sh(["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(ranks), "interFoam", "-parallel"], d,
+       f"{d}/log.interFoam")
+    wall = time.time() - w0
+    sh(["reconstructPar"], d, f"{d}/log.reconstructPar")
+    steps, clock = foam_cost(f"{d}/log.interFoam")
+    return (wall, steps, clock) + foam_front(d, nx, ny, sc["lx"], max(nz, 1))
+
+
+def run_dcflow(out, sc, nx, ny, nz, ranks, extra):
+    """dcflow's VOF-LES on the same grid, ranks and end time: (wall s, summary, t, front, nose)."""
+    cmd = MPIEXEC + ["-n", str(ranks), DCFLOW, "-options_file", f"{OPTS}/scenes/{sc['opts']}", "-options_file",
+                     f"{OPTS}/methods/les.opts", "-les_nx", str(nx), "-les_ny", str(ny), "-t_end", str(sc["t_end"]),
+                     "-output_dir", out, "-output_overwrite"] + (
+                         ["-les_nz", str(nz), "-dense_region_perturb", "0"] if nz else []) + extra
+    print("openfoam: dcflow", " ".join(cmd), flush=True)
+    w0 = time.time()
+    p = subprocess.run(cmd, capture_output=True, text=True, env=ENV)
+    wall = time.time() - w0
+    if p.returncode != 0:
+        sys.exit(f"openfoam: dcflow failed (exit {p.returncode}): {p.stderr[-500:]}")
+    s = json.load(open(os.path.join(out, "summary.json")))
+    dr = list(csv.DictReader(open(os.path.join(out, "diagnostics.csv"))))
+    col = lambda k: np.array([float(r[k]) for r in dr])  # noqa: E731
+    return wall, s, col("t"), col("front_x"), col("nose_x")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--case", default="both", choices=["dam", "lock", "lock3d", "both"])
@@ -203,6 +277,7 @@ def main():
     ap.add_argument("--lock3d-grid", default="400x40x20")
     ap.add_argument("--ranks", type=int, default=2)
     ap.add_argument("--install", action="store_true", help="apt-get install openfoam first (as root)")
+    ap.add_argument("--foam", default="", help="interFoam settings, key=value;key=value (see FOAM_DEFAULTS)")
     ap.add_argument("--tag", default="")
     a, extra, argv = parse(ap)
     if a.install:
@@ -216,36 +291,9 @@ def main():
         sc = SCENES[case]
         dims = [int(v) for v in {"dam": a.dam_grid, "lock": a.lock_grid, "lock3d": a.lock3d_grid}[case].split("x")]
         nx, ny, nz = dims[0], dims[1], (dims[2] if len(dims) > 2 else 0)
-        d = os.path.join(root, case)
-        shutil.rmtree(d, ignore_errors=True)
-        make_case(d, sc, nx, ny, a.ranks, nz)
-        print(f"openfoam: {case} {'x'.join(map(str, dims))} on {a.ranks} ranks in {d}", flush=True)
-        sh(["blockMesh"], d, f"{d}/log.blockMesh")
-        sh(["setFields"], d, f"{d}/log.setFields")
-        sh(["decomposePar", "-force"], d, f"{d}/log.decomposePar")
-        w0 = time.time()
-        sh(["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(a.ranks), "interFoam", "-parallel"], d,
-           f"{d}/log.interFoam")
-        foam_wall = time.time() - w0
-        sh(["reconstructPar"], d, f"{d}/log.reconstructPar")
-        f_steps, f_clock = foam_cost(f"{d}/log.interFoam")
-        ft, fx, fn = foam_front(d, nx, ny, sc["lx"], max(nz, 1))
-        # dcflow on the same grid, ranks and end time.
-        out = os.path.join(root, case + "_dcflow")
-        cmd = MPIEXEC + ["-n", str(a.ranks), DCFLOW, "-options_file", f"{OPTS}/scenes/{sc['opts']}", "-options_file",
-                         f"{OPTS}/methods/les.opts", "-les_nx", str(nx), "-les_ny", str(ny), "-t_end",
-                         str(sc["t_end"]), "-output_dir", out, "-output_overwrite"] + (
-                             ["-les_nz", str(nz), "-dense_region_perturb", "0"] if nz else []) + extra
-        print("openfoam: dcflow", " ".join(cmd), flush=True)
-        w0 = time.time()
-        p = subprocess.run(cmd, capture_output=True, text=True, env=ENV)
-        dc_wall = time.time() - w0
-        if p.returncode != 0:
-            sys.exit(f"openfoam: dcflow failed (exit {p.returncode}): {p.stderr[-500:]}")
-        s = json.load(open(os.path.join(out, "summary.json")))
-        dr = list(csv.DictReader(open(os.path.join(out, "diagnostics.csv"))))
-        dt_, dx_ = np.array([float(r["t"]) for r in dr]), np.array([float(r["front_x"]) for r in dr])
-        dn_ = np.array([float(r["nose_x"]) for r in dr])
+        foam_wall, f_steps, f_clock, ft, fx, fn = run_foam(os.path.join(root, case), sc, nx, ny, nz, a.ranks,
+                                                           foam_settings(a.foam))
+        dc_wall, s, dt_, dx_, dn_ = run_dcflow(os.path.join(root, case + "_dcflow"), sc, nx, ny, nz, a.ranks, extra)
         cells = nx * ny * max(nz, 1)
         row = {"case": case, "grid": "x".join(map(str, dims)), "ranks": a.ranks, "t_end": sc["t_end"],
                "foam_wall_s": foam_wall, "foam_clock_s": f_clock, "foam_steps": f_steps,

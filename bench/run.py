@@ -22,11 +22,20 @@ Cost: core-seconds (wall time x ranks). For each case, figure and method the rep
 every run as a point of error against cost, each method's Pareto front, and the cheapest run that reaches 5 %,
 2 % and 1 %. --only effects adds what each effect costs: the step time on the same scene with it and without it.
 
---quick: the ladders a 2-core machine runs in about 20 minutes (the VOF-LES 10..80 cells across H, the ISPH
-10..40 particles across H; the paper's VOF-LES schemes on the same levels). --full: one level finer for each.
---reuse keeps finished runs in bench/work/report. Writes bench/REPORT.md, bench/results/report/*.csv and *.png.
+Settings: each method's default and the paper's (the VOF-LES's schemes of methods/les_paper.opts; the ISPH's
+explicit PPE of methods/sph_paper.opts at its fixed dt = 2e-5 s, on the dam break only: to the lock exchange's
+t = 12 s that is 600 000 steps, which bench/lock_explicit.py runs), and the ISPH with CG + ICC.
+The other sections run the benchmark scripts of this folder, their results in bench/results/report/ beside the
+report's own: interfoam (openfoam_compare.py: the VOF-LES beside interFoam on both scenes; --full adds
+openfoam_study.py and the 3D lock exchange, and installs OpenFOAM), scaling (les_bench.py and sph_bench.py on 1
+and 2 ranks with the machine's ceiling), ppe (solver_sweep.py: the pressure solvers on frozen states).
+
+--quick: what a 2-core machine runs in under half an hour (the VOF-LES 10..80 cells across H, the ISPH 10..40
+particles across H, the benchmarks at their smaller sizes). --full: one level finer for each ladder, the
+benchmarks at their committed sizes (hours). --reuse keeps finished runs in bench/work/report. Writes
+bench/REPORT.md, bench/results/report/*.
 """
-import argparse, csv, json, math, os, subprocess
+import argparse, csv, json, math, os, re, shutil, subprocess
 
 import numpy as np
 
@@ -39,17 +48,21 @@ mode.add_argument("--quick", action="store_true")
 mode.add_argument("--full", action="store_true")
 ap.add_argument("--ranks", type=int, default=2)
 ap.add_argument("--reuse", action="store_true")
-ap.add_argument("--only", default="lock,dam,effects")
+SECTIONS = "lock,dam,effects,interfoam,scaling,ppe"
+ap.add_argument("--only", default=SECTIONS, help=f"sections to run (of {SECTIONS})")
 a = ap.parse_args()
+for key in a.only.split(","):
+    if key not in SECTIONS.split(","):
+        ap.error(f"--only: unknown section '{key}' (known: {SECTIONS})")
 WORK = os.path.join(ROOT, "bench", "work", "report")
 RES = os.path.join(ROOT, "bench", "results", "report")
 os.makedirs(WORK, exist_ok=True)
 os.makedirs(RES, exist_ok=True)
 NAMES = {"les": "VOF-LES", "sph": "ISPH"}
 FIGURES = {"lock": ("front", "Fr", "shape", "energy"), "dam": ("front", "shape", "energy")}
-CASES = {  # scene options, end time, what the scene's H is
-    "lock": (["-options_file", f"{OPT}/scenes/lock_exchange.opts"], 12.0),
-    "dam": (["-options_file", f"{OPT}/scenes/dam_break.opts"], 0.25),
+CASES = {  # scene options, end time, the scene's length scale H [m] (the lock's depth, the dam's column height)
+    "lock": (["-options_file", f"{OPT}/scenes/lock_exchange.opts"], 12.0, 0.2),
+    "dam": (["-options_file", f"{OPT}/scenes/dam_break.opts"], 0.25, 0.2),
 }
 # (case, method): the levels (cells or particles across the scene's H) and the settings, each setting's options
 # after its method file. The first setting is the default: its three finest levels make the reference.
@@ -65,11 +78,19 @@ SETTINGS = {
                                  "1", "-les_gradient", "fourth", "-options_file", f"{OPT}/solvers/mom_bcgs_ilu.opts"])],
     "sph": [("default", ["-options_file", f"{OPT}/methods/sph.opts"]),
             ("CG + ICC PPE", ["-options_file", f"{OPT}/methods/sph.opts", "-options_file",
-                              f"{OPT}/solvers/ppe_bjacobi_icc.opts"])],
+                              f"{OPT}/solvers/ppe_bjacobi_icc.opts"]),
+            # methods/sph_paper.opts: the paper's explicit PPE (Jacobi sweeps of its eq. 7) at its fixed dt 2e-5 s,
+            # its spacing replaced by the level's (-sph_dx below)
+            ("paper's ISPH (explicit PPE)", ["-options_file", f"{OPT}/methods/sph_paper.opts"])],
 }
+# Settings that run on part of a ladder only: the paper's ISPH takes its dt = 2e-5 s at every level, 600 000 steps
+# to the lock exchange's t = 12 s (hours: bench/lock_explicit.py measures it), 12 500 to the dam break's t = 0.25 s.
+ONLY_CASES = {"paper's ISPH (explicit PPE)": {"dam": 40 if a.quick else 80}}
 
 
-def resolution(method, n):
+def resolution(method, n, setting, H):
+    if setting.startswith("paper's ISPH"):
+        return ["-sph_dx", repr(H / n)]
     return ["-les_resolution" if method == "les" else "-sph_resolution", str(n)]
 
 
@@ -179,14 +200,15 @@ def reference(levels, case, what, ref_t):
 stopped, points, orders, biases = [], [], [], []
 cases = [c for c in ("lock", "dam") if c in a.only.split(",")]
 for case in cases:
-    scene, t_end = CASES[case]
+    scene, t_end, H = CASES[case]
     for method in ("les", "sph"):
         extra = ["-ambient_rho", "0"] if (case, method) == ("dam", "sph") else []
         runs = {}
         for setting, opts in SETTINGS[method]:
-            for n in LEVELS[(case, method)]:
+            top = ONLY_CASES.get(setting, {case: max(LEVELS[(case, method)])}).get(case, 0)
+            for n in [n for n in LEVELS[(case, method)] if n <= top]:
                 name = f"{case}_{method}_{''.join(c for c in setting if c.isalnum())[:12]}_{n}"
-                out = run(name, scene + opts + resolution(method, n) + extra + ["-t_end", repr(t_end),
+                out = run(name, scene + opts + resolution(method, n, setting, H) + extra + ["-t_end", repr(t_end),
                                                                                "-output_every", repr(t_end)])
                 if out:
                     runs.setdefault(setting, []).append((n, load(out, case)))
@@ -234,6 +256,71 @@ if "effects" in a.only.split(","):
                 effects.append({"method": method, "effects": label, "constructed": ",".join(s["effects"]),
                                 "steps": s["steps"], "ms_per_step": 1e3 * s["wall_s"] / s["steps"],
                                 "core_s_per_sim_s": s["wall_s"] * s["ranks"] / s["t"]})
+
+
+# The other benchmarks of the report, each its own script (its head says what it measures), its results gathered in
+# bench/results/report/ (benchlib.results_path under $DCFLOW_BENCH_RESULTS); --quick at the sizes that fit its
+# half hour, --full at the committed results' sizes.
+BENCH = {
+    "interfoam": [("openfoam_compare.py", ["--case", "both"] + ([] if a.quick else ["--install"])),
+                  ] + ([] if a.quick else [("openfoam_study.py", []), ("openfoam_compare.py",
+                                                                         ["--case", "lock3d", "--tag", "lock3d"])]),
+    "scaling": [("les_bench.py", ["--grids", "1500x300" if a.quick else "750x150,1500x300,3000x600", "--ranks",
+                                  "1,2", "--steps", "20" if a.quick else "40", "--repeat", "2" if a.quick else "3",
+                                  "--ceiling"]),
+                ("sph_bench.py", ["--dx", "0.003", "--ranks", "1,2", "--steps", "10" if a.quick else "40",
+                                  "--repeat", "2" if a.quick else "3", "--ceiling"])]
+    + ([] if a.quick else [("les_bench.py", ["--scene", "lock_exchange_3d", "--grids", "600x60x30", "--ranks", "1,2",
+                                             "--steps", "20", "--repeat", "3", "--ceiling", "--tag", "3d"])]),
+    "ppe": [("solver_sweep.py", ["--method", "les", "--sizes", "200x40,400x80" if a.quick else
+                                 "200x40,400x80,800x160", "--ranks", "2" if a.quick else "1,2", "--repeat",
+                                 "1" if a.quick else "3"])]
+    + ([] if a.quick else [("solver_sweep.py", ["--method", "sph"])]),
+}
+NOTES = {
+    "interfoam": "Both codes on the same mesh, ranks and end time, with the scene's physics (no surface tension: salt "
+                 "and fresh water have none; the lock exchange's top slip, the dam break's closed) and each code's own "
+                 "recommended numerics (interFoam: its damBreak tutorial's; dcflow: methods/les.opts). The lock "
+                 "exchange's front is read twice: in the bottom cell row, as the 2D figures read it, and at the nose, "
+                 "the foremost dense cell of any row. Without surface tension interFoam's head rides over a film of "
+                 "fresh water one cell thick on the no-slip floor, so its bottom row lags its nose; "
+                 "[openfoam_study.md](results/openfoam_study.md) changes one setting at a time to find what moves "
+                 "it.\n\n",
+    "scaling": "The same run on 1 and 2 ranks (the fastest of the repetitions), and the ceiling: two 1-rank runs at "
+               "once, each pinned to its own core, what the two cores deliver together. On this VM the two vCPUs "
+               "share memory bandwidth, so a 2-rank speed-up reaches that ceiling at best.\n\n",
+    "ppe": "Every solver on the same frozen lock-exchange states, its preconditioner built every step; the default is "
+           "CG + BoomerAMG with a Chebyshev smoother; the paper's is BiCGStab + ILU.\n\n",
+}
+TITLES = {"interfoam": "The VOF-LES beside OpenFOAM's interFoam", "scaling": "Strong scaling, 1 to 2 ranks",
+          "ppe": "The pressure solvers"}
+benched = {}  # section -> the markdown files its scripts wrote
+for section, scripts in BENCH.items():
+    if section not in a.only.split(","):
+        continue
+    for script, args in scripts:
+        if script.startswith("openfoam") and "--install" not in args and not shutil.which("interFoam"):
+            stopped.append(f"{script}: interFoam is not installed (bench/openfoam_compare.py --install, as root)")
+            continue
+        before = set(os.listdir(RES))
+        cmd = ["/usr/bin/python3", os.path.join(ROOT, "bench", script)] + args
+        print("report:", " ".join(cmd), flush=True)
+        p = subprocess.run(cmd, capture_output=True, text=True, env=dict(ENV, DCFLOW_BENCH_RESULTS=RES))
+        if p.returncode != 0:
+            stopped.append(f"{script} {' '.join(args)}: exit {p.returncode}: {(p.stderr.strip() or '?').splitlines()[-1]}")
+            continue
+        stem = {"openfoam_compare.py": "openfoam_compare", "openfoam_study.py": "openfoam_study",
+                "les_bench.py": "les_bench", "sph_bench.py": "sph_bench",
+                "solver_sweep.py": f"solver_sweep_{args[args.index('--method') + 1]}" if "--method" in args else ""}
+        name = stem[script] + ("_" + args[args.index("--tag") + 1] if "--tag" in args else "") + ".md"
+        benched.setdefault(section, []).append(name)
+
+
+def embed(name):
+    """A benchmark's markdown under a report section: its headings one level down, its links from bench/."""
+    text = open(os.path.join(RES, name)).read()
+    text = re.sub(r"^(#+) ", lambda m: "#" * (len(m.group(1)) + 2) + " ", text, flags=re.M)
+    return re.sub(r"\]\((?!https?:|/|#)([^)]+)\)", r"](results/report/\1)", text)
 
 
 def cheapest(rs, bound):
@@ -351,6 +438,9 @@ with open(os.path.join(ROOT, "bench", "REPORT.md"), "w") as f:
             f.write(f"| {NAMES[e['method']]} | {e['effects']} | {e['constructed']} | {e['steps']} | "
                     f"{e['ms_per_step']:.2f} | {e['core_s_per_sim_s']:.3g} |\n")
         f.write("\n")
+    for section, names in benched.items():
+        f.write(f"## {TITLES[section]}\n\n" + NOTES.get(section, "") + "".join(
+            f"### [{n}](results/report/{n})\n\n" + embed(n) + "\n" for n in names))
     if stopped:
         f.write("## Runs that stopped\n\n" + "".join(f"- {m}\n" for m in stopped) + "\n")
 print("report: wrote bench/REPORT.md and bench/results/report/")
