@@ -15,6 +15,8 @@ merit:
   shape   the dense fraction at the end, each run's cells (or its particles' phases) averaged onto the coarsest
           level's grid (a particle carrying its initial spacing squared): the L1 distance from the reference's over
           the reference's dense area;
+  height  the dam's residual column height at the left wall (the dense area in its first H / 10 over that
+          width, over 2a) at 25 snapshots: the mean relative distance from the reference's;
   energy  the kinetic energy history: the mean distance over the reference's largest energy (lock exchange,
           t/t0 >= 1; dam break, while the front is short of the far wall).
 The experiment's (Martin & Moyce 1952) distance from each method's reference is the model's bias, shown apart.
@@ -42,6 +44,7 @@ import numpy as np
 from benchlib import DCFLOW, ENV, MPIEXEC, ROOT, dam_front, interp, machine as machine_line, martin_moyce
 
 OPT = os.path.join(ROOT, "petsc_options")
+MM_HEIGHT = os.path.join(ROOT, "tests", "data", "martin_moyce_1952_n2_2_height.csv")
 ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
 mode = ap.add_mutually_exclusive_group(required=True)
 mode.add_argument("--quick", action="store_true")
@@ -59,7 +62,8 @@ RES = os.path.join(ROOT, "bench", "results", "report")
 os.makedirs(WORK, exist_ok=True)
 os.makedirs(RES, exist_ok=True)
 NAMES = {"les": "VOF-LES", "sph": "ISPH"}
-FIGURES = {"lock": ("front", "Fr", "shape", "energy"), "dam": ("front", "shape", "energy")}
+FIGURES = {"lock": ("front", "Fr", "shape", "energy"), "dam": ("front", "height", "shape", "energy")}
+SNAPSHOTS = {"lock": 1, "dam": 25}  # snapshots a run writes after its initial one (the dam's column height history)
 CASES = {  # scene options, end time, the scene's length scale H [m] (the lock's depth, the dam's column height)
     "lock": (["-options_file", f"{OPT}/scenes/lock_exchange.opts"], 12.0, 0.2),
     "dam": (["-options_file", f"{OPT}/scenes/dam_break.opts"], 0.25, 0.2),
@@ -126,9 +130,30 @@ def load(out, case):
     else:
         _, Z, r["zmax"] = dam_front(s, rows)
         r["front_x"] = np.array(Z)
+    r["u_max"] = max(float(q["u_max"]) for q in rows)
     snaps = list(csv.DictReader(open(os.path.join(out, "snapshots.csv"))))
     r["field"] = coarse_field(os.path.join(out, snaps[-1]["file"]), s, case)
+    if case == "dam":
+        r["height_t"] = np.array([float(q["t"]) * scale for q in snaps])
+        r["height"] = np.array([column_height(os.path.join(out, q["file"]), s) for q in snaps])
     return r
+
+
+def column_height(path, s):
+    """The dam's residual column height over its initial 2a: the dense area in the strip 0 < x < H / 10 at the
+    left wall (the coarsest level's first column of cells) over the strip's width. An ISPH particle carries its
+    initial spacing squared, as in coarse_field."""
+    import h5py
+    lx, ly, w = s["domain"]["lx"], s["domain"]["ly"], s["scales"]["H"] / 10
+    with h5py.File(path, "r") as h:
+        if "f" in h:
+            f = np.asarray(h["f"])
+            k = max(1, round(w / (lx / f.shape[1])))
+            return float(f[:, :k].mean(axis=1).sum() * ly / f.shape[0] / (2 * s["scales"]["column_width"]))
+        p = h["particles"]
+        x = np.asarray(p["x"])
+        dense = (np.asarray(p["kind"]) == 0) & (np.asarray(p["phase"]) == 0) & (x < w)
+    return float(dense.sum() * s["sph_dx"] ** 2 / w / (2 * s["scales"]["column_width"]))
 
 
 def coarse_field(path, s, case):
@@ -158,7 +183,8 @@ def coarse_field(path, s, case):
 
 def on_times(r, ref_t, case, what):
     """A run's history of `what` at the reference's times (nan where it does not cover them)."""
-    t, x = r["tt"], r["front_x"] if what == "front" else r["energy"]
+    t, x = (r["height_t"], r["height"]) if what == "height" else (r["tt"], r["front_x"] if what == "front" else
+                                                                   r["energy"])
     v = np.array([interp(list(t), list(x), q) if q <= t[-1] + 1e-12 else float("nan") for q in ref_t])
     if what == "front" and case == "dam":
         v[v > r["zmax"]] = float("nan")  # one column width short of the far wall
@@ -208,8 +234,8 @@ for case in cases:
             top = ONLY_CASES.get(setting, {case: max(LEVELS[(case, method)])}).get(case, 0)
             for n in [n for n in LEVELS[(case, method)] if n <= top]:
                 name = f"{case}_{method}_{''.join(c for c in setting if c.isalnum())[:12]}_{n}"
-                out = run(name, scene + opts + resolution(method, n, setting, H) + extra + ["-t_end", repr(t_end),
-                                                                               "-output_every", repr(t_end)])
+                out = run(name, scene + opts + resolution(method, n, setting, H) + extra + [
+                    "-t_end", repr(t_end), "-output_every", repr(t_end / SNAPSHOTS[case])])
                 if out:
                     runs.setdefault(setting, []).append((n, load(out, case)))
         default = [r for _, r in runs.get("default", [])]
@@ -218,9 +244,11 @@ for case in cases:
             continue
         fine = default[-1]
         keep = fine["tt"] >= 1.0 if case == "lock" else fine["front_x"] <= fine["zmax"]
-        ref_t = fine["tt"][keep]
-        ref_t = ref_t[:: max(1, len(ref_t) // 400)]
+        ref_f = fine["tt"][keep]
+        ref_f = ref_f[:: max(1, len(ref_f) // 400)]
+        ref_h = fine["height_t"][1:] if case == "dam" else None  # the snapshots after the initial one
         for what in FIGURES[case]:
+            ref_t = ref_h if what == "height" else ref_f
             ref, p, how = reference(default, case, what, ref_t)
             orders.append({"case": case, "method": method, "figure": what, "order": p, "reference": how})
             if what == "front" and case == "dam":
@@ -228,6 +256,15 @@ for case in cases:
                 zr = [interp(list(ref_t), list(ref), T) for T, _ in mm]
                 e = [abs(z - zm) / zm for (T, zm), z in zip(mm, zr) if z is not None and np.isfinite(z)]
                 biases.append({"case": case, "method": method, "against": "Martin & Moyce 1952 (n^2 = 2)",
+                               "figure": "front", "bias": float(np.mean(e)) if e else float("nan")})
+            if what == "height":
+                # Martin & Moyce's residual height H = h / 2a against tau = t sqrt(g / a) = T / sqrt(2)
+                rows = [l for l in open(MM_HEIGHT) if not l.startswith("#")]
+                mm = [(float(q["tau"]) * math.sqrt(2), float(q["H"])) for q in csv.DictReader(rows)]
+                hr = [interp(list(ref_t), list(ref), T) if ref_t[0] <= T <= ref_t[-1] else None for T, _ in mm]
+                e = [abs(h - hm) / hm for (T, hm), h in zip(mm, hr) if h is not None and np.isfinite(h)]
+                biases.append({"case": case, "method": method, "against": "Martin & Moyce 1952 (n^2 = 2, the "
+                               "residual height; a secondary transcription)", "figure": "height",
                                "bias": float(np.mean(e)) if e else float("nan")})
             for setting, rs in runs.items():
                 for n, r in rs:
@@ -235,6 +272,7 @@ for case in cases:
                     is_ref = how == "finest run" and setting == "default" and r is default[-1]
                     points.append({"case": case, "method": method, "setting": setting, "level": n,
                                    "size": r["size"], "steps": r["steps"], "core_s": r["core_s"], "figure": what,
+                                   "u_max": r["u_max"],
                                    "error": float("nan") if is_ref else
                                    distance(figure_values(r, case, what, ref_t), ref, what)})
 
@@ -383,8 +421,9 @@ for case in cases:
 
 commit = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short=12", "HEAD"], capture_output=True,
                         text=True).stdout.strip()
-dirty = subprocess.run(["git", "-C", ROOT, "status", "--porcelain", "--untracked-files=no"], capture_output=True,
-                       text=True).stdout.strip()
+# Uncommitted changes but the report's own files (this run has just rewritten them).
+dirty = subprocess.run(["git", "-C", ROOT, "status", "--porcelain", "--untracked-files=no", "--", ".",
+                        ":!bench/REPORT.md", ":!bench/results/report"], capture_output=True, text=True).stdout.strip()
 with open(os.path.join(ROOT, "bench", "REPORT.md"), "w") as f:
     f.write("# What accuracy costs in dcflow\n\n"
             f"Regenerated by `bench/run.py {'--full' if a.full else '--quick'}` on {machine_line()}, {a.ranks} "
@@ -412,22 +451,24 @@ with open(os.path.join(ROOT, "bench", "REPORT.md"), "w") as f:
                     cells.append(f"{c['setting']} {c['level']}: {c['core_s']:.3g} core-s" if c else
                                  f"not reached (best {100 * best['error']:.2g} %)")
                 f.write(f"| {what} | {NAMES[method]} | {o['reference']} | " + " | ".join(cells) + " |\n")
-        f.write("\nEvery run:\n\n| method | setting | level | cells or particles | steps | core-s | " +
-                " | ".join(FIGURES[case]) + " |\n|---|---|---|---|---|---|" + "---|" * len(FIGURES[case]) + "\n")
+        f.write("\nEvery run (its largest speed beside: a run far above the others' has jets or spray):\n\n"
+                "| method | setting | level | cells or particles | steps | core-s | largest speed [m/s] | " +
+                " | ".join(FIGURES[case]) + " |\n|---|---|---|---|---|---|---|" + "---|" * len(FIGURES[case]) + "\n")
         keyed = {}
         for p in points:
             if p["case"] == case:
                 keyed.setdefault((p["method"], p["setting"], p["level"]), {}).update({p["figure"]: p, "_": p})
         for (method, setting, n), fig_pts in keyed.items():
             p0 = fig_pts["_"]
-            f.write(f"| {NAMES[method]} | {setting} | {n} | {p0['size']} | {p0['steps']} | {p0['core_s']:.3g} | " +
+            f.write(f"| {NAMES[method]} | {setting} | {n} | {p0['size']} | {p0['steps']} | {p0['core_s']:.3g} | "
+                    f"{p0['u_max']:.3g} | " +
                     " | ".join(("reference" if not np.isfinite(fig_pts[w]["error"]) else
                                 f"{100 * fig_pts[w]['error']:.2g} %") if w in fig_pts else "-" for w in FIGURES[case])
                     + " |\n")
         mine = [b for b in biases if b["case"] == case]
         if mine:
             f.write("\nThe model's bias, each method's reference against the experiment: " + "; ".join(
-                f"{NAMES[b['method']]} {100 * b['bias']:.1f} % from {b['against']}" for b in mine) + ".\n")
+                f"{NAMES[b['method']]}'s {b['figure']} {100 * b['bias']:.1f} % from {b['against']}" for b in mine) + ".\n")
         f.write("\n")
     if effects:
         f.write("## What each effect costs\n\nThe lock exchange at 40 cells or particles across H to t = 2 s, the "
