@@ -56,6 +56,9 @@ def main():
     if not shutil.which("interFoam"):
         sys.exit("openfoam_study: interFoam not found; bench/openfoam_compare.py --install installs it")
     sc = SCENES["lock"]
+    # The scene's scales: g' = g (rho_d - rho_a) / rho_a, t0 = sqrt(H / g'), the front speed's sqrt(g' H).
+    gp = 9.81 * (sc["dense"][0] - sc["light"][0]) / sc["light"][0]
+    t0, gh = np.sqrt(sc["ly"] / gp), np.sqrt(gp * sc["ly"])
     nx, ny = (int(v) for v in a.grid.split("x"))
     root = os.path.join(ROOT, "out", "openfoam_study" + ("_" + a.tag if a.tag else ""))
     rows, curves, petsc = [], [], "?"
@@ -67,10 +70,9 @@ def main():
         else:
             wall, s, t, x, n = run_dcflow(d, sc, nx, ny, 0, a.ranks, setting.split() + extra)
             petsc = s.get("petsc_version", petsc)
-        t0, gh = 1.2056, np.sqrt(9.81 * (1012 - 998) / 998 * 0.2)  # the scene's t0 = sqrt(H/g') and sqrt(g'H)
         rows.append({"code": code, "setting": label, "front_end": float(x[-1]), "nose_end": float(n[-1]),
                      "fr": fit_fr(t, x, t0, gh), "nose_fr": fit_fr(t, n, t0, gh), "wall_s": wall})
-        curves.append((code, label, t / t0, x / 0.2))
+        curves.append((code, label, t / t0, x / sc["ly"]))
         print(rows[-1], flush=True)
     base = results_path("openfoam_study", a.tag)
     head = [f"Machine: {machine()}; {petsc}; interFoam (OpenFOAM v1912, Debian)",

@@ -37,7 +37,7 @@ particles across H, the benchmarks at their smaller sizes). --full: one level fi
 benchmarks at their committed sizes (hours). --reuse keeps finished runs in bench/work/report. Writes
 bench/REPORT.md, bench/results/report/*.
 """
-import argparse, csv, json, math, os, re, shutil, subprocess
+import argparse, csv, json, math, os, re, shutil, subprocess, sys
 
 import numpy as np
 
@@ -340,17 +340,15 @@ for section, scripts in BENCH.items():
         if script.startswith("openfoam") and "--install" not in args and not shutil.which("interFoam"):
             stopped.append(f"{script}: interFoam is not installed (bench/openfoam_compare.py --install, as root)")
             continue
-        before = set(os.listdir(RES))
-        cmd = ["/usr/bin/python3", os.path.join(ROOT, "bench", script)] + args
+        cmd = [sys.executable, os.path.join(ROOT, "bench", script)] + args
         print("report:", " ".join(cmd), flush=True)
         p = subprocess.run(cmd, capture_output=True, text=True, env=dict(ENV, DCFLOW_BENCH_RESULTS=RES))
         if p.returncode != 0:
             stopped.append(f"{script} {' '.join(args)}: exit {p.returncode}: {(p.stderr.strip() or '?').splitlines()[-1]}")
             continue
-        stem = {"openfoam_compare.py": "openfoam_compare", "openfoam_study.py": "openfoam_study",
-                "les_bench.py": "les_bench", "sph_bench.py": "sph_bench",
-                "solver_sweep.py": f"solver_sweep_{args[args.index('--method') + 1]}" if "--method" in args else ""}
-        name = stem[script] + ("_" + args[args.index("--tag") + 1] if "--tag" in args else "") + ".md"
+        # The script's results_path name: its own, solver_sweep's with the method, then the tag.
+        stem = script[:-3] + (f"_{args[args.index('--method') + 1]}" if script == "solver_sweep.py" else "")
+        name = stem + ("_" + args[args.index("--tag") + 1] if "--tag" in args else "") + ".md"
         benched.setdefault(section, []).append(name)
 
 
